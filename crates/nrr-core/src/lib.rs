@@ -1,15 +1,36 @@
-//! `nrr-core`: the problem model of the Neural Ruin Recreate solver.
+//! `nrr-core`: the problem model and the generic engine of the Neural Ruin Recreate solver.
 //!
-//! This crate knows no file format, no model and no heuristic. It owns the CVRP
-//! [`Instance`] (depot and customers as `nalgebra` points, integer demands, a capacity and a
-//! distance [`Metric`]), the [`Solution`] with its recomputed cost and feasibility check, and
-//! [`NeighbourLists`] for nearest-neighbour queries that scale to 30,000 customers.
+//! This crate knows no file format, no model and no heuristic. It owns:
+//! - the CVRP [`Instance`] (depot and customers as `nalgebra` points, integer demands, a
+//!   capacity and a distance [`Metric`]), the [`Solution`] with its recomputed cost and
+//!   feasibility check, and [`NeighbourLists`] that scale to 30,000 customers;
+//! - the five strategy traits of the ruin-recreate loop ([`InitialSolution`],
+//!   [`SubGraphBuilder`], [`Scorer`] with [`Selector`], [`Recreate`], [`Acceptance`]), the
+//!   built-in selection policies ([`select`]), [`Stop`] rules and [`Observer`]s;
+//! - the [`Engine`] that runs them ([`WorkingSolution`] keeps tour summaries incremental and
+//!   [`SubProblem`] turns a ruined [`SubGraph`] into a standalone CVRP).
 #![deny(missing_docs)]
 
+mod engine;
 mod instance;
 mod neighbours;
+mod observer;
+pub mod select;
 mod solution;
+mod state;
+mod stop;
+mod strategy;
+mod subgraph;
 
+pub use engine::{Engine, EngineError, Restart, RestartFrom, RunResult, RunStats};
 pub use instance::{DEPOT, ExplicitMatrix, Instance, InstanceError, Metric, NodeId};
 pub use neighbours::NeighbourLists;
+pub use observer::{Event, Observer, Trajectory, TrajectoryPoint};
 pub use solution::{Route, Solution, SolutionError, route_cost, route_load};
+pub use state::{Problem, Tour, TourId, WorkingSolution};
+pub use stop::Stop;
+pub use strategy::{
+    AcceptContext, Acceptance, InitialSolution, Keep, Recreate, ScoreContext, Scorer, Selection,
+    Selector, SolverRng, StrategyError, SubGraphBuilder,
+};
+pub use subgraph::{SubGraph, SubProblem};

@@ -1,0 +1,141 @@
+//! The strategy traits: one per decision of the ruin-recreate loop.
+//!
+//! Every trait takes `&mut self` so strategies may keep state (caches, temperatures, models),
+//! and an explicit [`SolverRng`] so that a run is reproducible from its seed.
+
+use crate::solution::Solution;
+use crate::state::{Problem, WorkingSolution};
+use crate::subgraph::{SubGraph, SubProblem};
+use std::time::Instant;
+
+/// The random number generator handed to every strategy (seeded once per run).
+pub type SolverRng = rand_chacha::ChaCha8Rng;
+
+/// The error a strategy may return; the engine wraps it with the stage's name.
+pub type StrategyError = Box<dyn std::error::Error + Send + Sync>;
+
+/// Builds the first solution (and, on restarts from scratch, fresh ones).
+pub trait InitialSolution {
+    /// A short name for logs and summaries.
+    fn name(&self) -> &str;
+
+    /// Returns a feasible solution of `problem` (the engine validates it).
+    fn initial(&mut self, problem: &Problem, rng: &mut SolverRng)
+    -> Result<Solution, StrategyError>;
+}
+
+/// Cuts the current solution into candidate sub-graphs.
+pub trait SubGraphBuilder {
+    /// A short name for logs and summaries.
+    fn name(&self) -> &str;
+
+    /// The candidate SGs of `state` (each a set of whole tours).
+    fn build(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        rng: &mut SolverRng,
+    ) -> Vec<SubGraph>;
+}
+
+/// What a scorer knows about the search besides the SGs.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ScoreContext {
+    /// Iterations done so far.
+    pub iteration: u64,
+    /// Fraction of the budget used, in `[0, 1]`.
+    pub progress: f64,
+}
+
+/// Estimates each SG's improvement potential (higher = more promising).
+pub trait Scorer {
+    /// A short name for logs and summaries.
+    fn name(&self) -> &str;
+
+    /// One score per SG, in the same order.
+    fn score(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        context: ScoreContext,
+        rng: &mut SolverRng,
+    ) -> Vec<f64>;
+}
+
+/// Which recreated SGs go into the candidate solution.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Keep {
+    /// Only the single best recreated SG (largest gain, possibly negative).
+    Best,
+    /// Every SG whose recreation improved it (the chosen SGs must be disjoint); when none
+    /// improved, the least bad one, so that the acceptance rule can still take a worse step.
+    AllImproving,
+}
+
+/// The SGs chosen for one iteration and how to combine their recreations.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Selection {
+    /// Indices into the SG list.
+    pub chosen: Vec<usize>,
+    /// How the recreated SGs are inserted.
+    pub keep: Keep,
+}
+
+/// Picks the SGs to ruin and recreate from their scores.
+pub trait Selector {
+    /// A short name for logs and summaries.
+    fn name(&self) -> &str;
+
+    /// Chooses among `subgraphs` (never empty) given their `scores`.
+    fn select(
+        &mut self,
+        subgraphs: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng,
+    ) -> Selection;
+}
+
+/// Rebuilds a batch of ruined SGs, each as a standalone CVRP.
+pub trait Recreate {
+    /// A short name for logs and summaries.
+    fn name(&self) -> &str;
+
+    /// One feasible solution per sub-problem, in sub-instance ids, in the same order.
+    ///
+    /// `deadline` is the run's time limit: long-running recreators should return their best
+    /// so far when it passes.
+    fn recreate(
+        &mut self,
+        batch: &[SubProblem],
+        deadline: Option<Instant>,
+        rng: &mut SolverRng,
+    ) -> Result<Vec<Solution>, StrategyError>;
+}
+
+/// The costs an acceptance rule decides on.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AcceptContext {
+    /// Cost of the candidate solution.
+    pub candidate: f64,
+    /// Cost of the current solution.
+    pub current: f64,
+    /// Best cost found so far.
+    pub best: f64,
+    /// Fraction of the budget used, in `[0, 1]`.
+    pub progress: f64,
+    /// Number of customers of the instance (for scaling to cost per customer).
+    pub num_customers: usize,
+}
+
+/// Decides whether the candidate replaces the current solution.
+pub trait Acceptance {
+    /// A short name for logs and summaries.
+    fn name(&self) -> &str;
+
+    /// `true` to move to the candidate.
+    fn accept(&mut self, context: AcceptContext, rng: &mut SolverRng) -> bool;
+
+    /// Called when the engine restarts the search; rules with a schedule may reset it.
+    fn restarted(&mut self) {}
+}

@@ -1,0 +1,126 @@
+//! Sub-graphs (groups of whole tours) and the standalone sub-instances made by ruining them.
+
+use crate::instance::{Instance, NodeId};
+use crate::solution::{Route, Solution, SolutionError};
+use crate::state::{Problem, TourId, WorkingSolution};
+
+/// A sub-graph (SG): a set of whole tours of the current solution.
+#[derive(Debug, Clone, PartialEq, Eq, Hash)]
+pub struct SubGraph {
+    tours: Vec<TourId>,
+    num_customers: usize,
+    key: u64,
+}
+
+impl SubGraph {
+    /// Groups the given tours (sorted, duplicates removed) of `state` into a sub-graph.
+    pub fn new(state: &WorkingSolution, mut tours: Vec<TourId>) -> Self {
+        tours.sort_unstable();
+        tours.dedup();
+        let num_customers = tours.iter().map(|&t| state.tour(t).len()).sum();
+        let key = tours
+            .iter()
+            .fold(0u64, |k, &t| k.wrapping_add(state.tour(t).key()));
+        Self {
+            tours,
+            num_customers,
+            key,
+        }
+    }
+
+    /// The tours, in increasing id order.
+    pub fn tours(&self) -> &[TourId] {
+        &self.tours
+    }
+
+    /// Number of customers in the sub-graph.
+    pub fn num_customers(&self) -> usize {
+        self.num_customers
+    }
+
+    /// A key identifying this set of tour sequences across iterations (tour ids change, keys
+    /// do not): used for score caching and the tabu list.
+    pub fn key(&self) -> u64 {
+        self.key
+    }
+
+    /// Whether the two sub-graphs share a tour.
+    pub fn overlaps(&self, other: &SubGraph) -> bool {
+        let (mut i, mut j) = (0, 0);
+        while i < self.tours.len() && j < other.tours.len() {
+            match self.tours[i].cmp(&other.tours[j]) {
+                std::cmp::Ordering::Less => i += 1,
+                std::cmp::Ordering::Greater => j += 1,
+                std::cmp::Ordering::Equal => return true,
+            }
+        }
+        false
+    }
+}
+
+/// A ruined sub-graph as a standalone CVRP: the depot plus the SG's customers, same capacity
+/// and metric, with the mapping back to the global ids and the tours it currently has.
+#[derive(Debug, Clone)]
+pub struct SubProblem {
+    instance: Instance,
+    global_ids: Vec<NodeId>,
+    current: Solution,
+    current_cost: f64,
+}
+
+impl SubProblem {
+    /// Ruins `subgraph` of `state`: node `k + 1` of the sub-instance is the `k`-th customer of
+    /// the SG's tours (tour by tour, in visiting order). `O(SG size)`.
+    pub fn new(problem: &Problem, state: &WorkingSolution, subgraph: &SubGraph) -> Self {
+        let mut global_ids = Vec::with_capacity(subgraph.num_customers());
+        let mut routes = Vec::with_capacity(subgraph.tours().len());
+        let mut current_cost = 0.0;
+        for &t in subgraph.tours() {
+            let tour = state.tour(t);
+            let start = global_ids.len() as NodeId + 1;
+            global_ids.extend_from_slice(tour.customers());
+            routes.push((start..start + tour.len() as NodeId).collect());
+            current_cost += tour.cost();
+        }
+        let instance = problem
+            .instance()
+            .sub_instance(format!("{}-sg", problem.instance().name()), &global_ids);
+        Self {
+            instance,
+            global_ids,
+            current: Solution::new(routes),
+            current_cost,
+        }
+    }
+
+    /// The sub-instance (node 0 is the depot).
+    pub fn instance(&self) -> &Instance {
+        &self.instance
+    }
+
+    /// The global node id of each sub-instance customer (`global_ids()[k]` is node `k + 1`).
+    pub fn global_ids(&self) -> &[NodeId] {
+        &self.global_ids
+    }
+
+    /// The tours the SG had before it was ruined, in sub-instance ids: a warm start for
+    /// improvement heuristics; construction methods ignore it.
+    pub fn current(&self) -> &Solution {
+        &self.current
+    }
+
+    /// Cost of [`SubProblem::current`].
+    pub fn current_cost(&self) -> f64 {
+        self.current_cost
+    }
+
+    /// Checks a recreated sub-solution and maps it to global ids.
+    pub fn lift(&self, solution: &Solution) -> Result<Vec<Route>, SolutionError> {
+        solution.validate(&self.instance)?;
+        Ok(solution
+            .routes()
+            .iter()
+            .map(|r| r.iter().map(|&c| self.global_ids[c as usize - 1]).collect())
+            .collect())
+    }
+}

@@ -1,0 +1,269 @@
+//! Engine behaviour with minimal strategies written here (the real ones live in other crates).
+
+use nalgebra::Point2;
+use nrr_core::select::{Disjoint, Multi};
+use nrr_core::*;
+use rand::{Rng, SeedableRng};
+use std::cell::RefCell;
+use std::rc::Rc;
+
+fn random_instance(n: usize, seed: u64) -> Instance {
+    let mut rng = SolverRng::seed_from_u64(seed);
+    let coords = (0..=n)
+        .map(|_| Point2::new(rng.random_range(0..1000) as f64, rng.random_range(0..1000) as f64))
+        .collect();
+    let mut demands: Vec<u32> = (0..=n).map(|_| rng.random_range(1..=9)).collect();
+    demands[0] = 0;
+    Instance::new("rand", coords, demands, 30, Metric::RoundedEuclidean).unwrap()
+}
+
+/// One route per customer.
+struct Singletons;
+impl InitialSolution for Singletons {
+    fn name(&self) -> &str {
+        "singletons"
+    }
+    fn initial(&mut self, p: &Problem, _: &mut SolverRng) -> Result<Solution, StrategyError> {
+        Ok(Solution::new(p.instance().customers().map(|c| vec![c]).collect()))
+    }
+}
+
+/// Consecutive groups of `size` tours (disjoint).
+struct Chunks(usize);
+impl SubGraphBuilder for Chunks {
+    fn name(&self) -> &str {
+        "chunks"
+    }
+    fn build(&mut self, _: &Problem, s: &WorkingSolution, rng: &mut SolverRng) -> Vec<SubGraph> {
+        let mut ids: Vec<TourId> = (0..s.tours().len()).collect();
+        // shuffle so that different tours meet
+        for i in (1..ids.len()).rev() {
+            ids.swap(i, rng.random_range(0..=i));
+        }
+        ids.chunks(self.0)
+            .map(|c| SubGraph::new(s, c.to_vec()))
+            .collect()
+    }
+}
+
+struct RandomScores;
+impl Scorer for RandomScores {
+    fn name(&self) -> &str {
+        "random"
+    }
+    fn score(
+        &mut self,
+        _: &Problem,
+        _: &WorkingSolution,
+        sgs: &[SubGraph],
+        _: ScoreContext,
+        rng: &mut SolverRng,
+    ) -> Vec<f64> {
+        sgs.iter().map(|_| rng.random()).collect()
+    }
+}
+
+/// Nearest-neighbour tours from the depot, a new route when the capacity is reached.
+struct NearestNeighbour;
+impl Recreate for NearestNeighbour {
+    fn name(&self) -> &str {
+        "nearest-neighbour"
+    }
+    fn recreate(
+        &mut self,
+        batch: &[SubProblem],
+        _: Option<std::time::Instant>,
+        _: &mut SolverRng,
+    ) -> Result<Vec<Solution>, StrategyError> {
+        Ok(batch
+            .iter()
+            .map(|sub| {
+                let inst = sub.instance();
+                let mut open: Vec<NodeId> = inst.customers().collect();
+                let mut routes = vec![];
+                let (mut route, mut load, mut at) = (vec![], 0, DEPOT);
+                while !open.is_empty() {
+                    let fit = open
+                        .iter()
+                        .enumerate()
+                        .filter(|(_, c)| load + inst.demand(**c) <= inst.capacity())
+                        .min_by(|a, b| inst.dist(at, *a.1).total_cmp(&inst.dist(at, *b.1)));
+                    match fit {
+                        Some((i, &c)) => {
+                            open.swap_remove(i);
+                            route.push(c);
+                            load += inst.demand(c);
+                            at = c;
+                        }
+                        None => {
+                            routes.push(std::mem::take(&mut route));
+                            (load, at) = (0, DEPOT);
+                        }
+                    }
+                }
+                routes.push(route);
+                Solution::new(routes)
+            })
+            .collect())
+    }
+}
+
+struct AlwaysAccept;
+impl Acceptance for AlwaysAccept {
+    fn name(&self) -> &str {
+        "always"
+    }
+    fn accept(&mut self, _: AcceptContext, _: &mut SolverRng) -> bool {
+        true
+    }
+}
+
+fn engine<'a>(problem: &'a Problem, selector: Box<dyn Selector>) -> Engine<'a> {
+    Engine::new(problem)
+        .with_init(Box::new(Singletons))
+        .with_subgraphs(Box::new(Chunks(6)))
+        .with_scorer(Box::new(RandomScores))
+        .with_selector(selector)
+        .with_recreate(Box::new(NearestNeighbour))
+        .with_acceptance(Box::new(AlwaysAccept))
+}
+
+#[test]
+fn improves_and_returns_a_feasible_validated_best() {
+    let problem = Problem::new(random_instance(60, 1));
+    let result = engine(&problem, Box::new(Disjoint::default()))
+        .with_stop(Stop::Iterations(50))
+        .with_seed(3)
+        .run()
+        .unwrap();
+    result.solution.validate(problem.instance()).unwrap();
+    assert_eq!(result.cost, result.solution.cost(problem.instance()));
+    assert!(result.cost < result.initial_cost);
+    assert_eq!(result.stats.iterations, 50);
+    let points = &result.trajectory.points;
+    assert_eq!(points[0].best_cost, result.initial_cost);
+    assert!(points.windows(2).all(|w| w[1].best_cost < w[0].best_cost));
+    assert_eq!(points.last().unwrap().best_cost, result.cost);
+}
+
+#[test]
+fn same_seed_same_solution() {
+    let problem = Problem::new(random_instance(80, 2));
+    let run = |seed| {
+        engine(&problem, Box::new(Multi::default().with_count(3)))
+            .with_stop(Stop::Iterations(40))
+            .with_seed(seed)
+            .with_restart(Some(Restart {
+                after: 5,
+                from: RestartFrom::Best,
+            }))
+            .run()
+            .unwrap()
+            .solution
+    };
+    assert_eq!(run(9), run(9));
+}
+
+#[test]
+fn best_is_kept_apart_from_a_worsening_current() {
+    // Always accepting Keep::Best moves lets the current solution get worse; the result must
+    // still be the best ever seen, which the trajectory records.
+    let problem = Problem::new(random_instance(50, 4));
+    let result = engine(&problem, Box::new(Multi::default().with_count(1)))
+        .with_stop(Stop::Iterations(60))
+        .run()
+        .unwrap();
+    let best_seen = result
+        .trajectory
+        .points
+        .iter()
+        .map(|p| p.best_cost)
+        .fold(f64::INFINITY, f64::min);
+    assert_eq!(result.cost, best_seen);
+    result.solution.validate(problem.instance()).unwrap();
+}
+
+#[test]
+fn observers_see_every_iteration() {
+    struct Count(Rc<RefCell<(u64, u64)>>);
+    impl Observer for Count {
+        fn observe(&mut self, e: &Event) {
+            match e {
+                Event::Iteration { .. } => self.0.borrow_mut().0 += 1,
+                Event::NewBest { .. } => self.0.borrow_mut().1 += 1,
+                _ => {}
+            }
+        }
+    }
+    let counts = Rc::new(RefCell::new((0, 0)));
+    let problem = Problem::new(random_instance(40, 5));
+    let result = engine(&problem, Box::new(Disjoint::default()))
+        .with_stop(Stop::Iterations(20))
+        .add_observer(Box::new(Count(counts.clone())))
+        .run()
+        .unwrap();
+    assert_eq!(counts.borrow().0, 20);
+    assert_eq!(counts.borrow().1, result.stats.improvements);
+}
+
+#[test]
+fn broken_strategies_are_reported_not_trusted() {
+    struct Overlapping;
+    impl Selector for Overlapping {
+        fn name(&self) -> &str {
+            "overlapping"
+        }
+        fn select(&mut self, _: &[SubGraph], _: &[f64], _: &mut SolverRng) -> Selection {
+            Selection {
+                chosen: vec![0, 0],
+                keep: Keep::AllImproving,
+            }
+        }
+    }
+    struct DropsACustomer;
+    impl Recreate for DropsACustomer {
+        fn name(&self) -> &str {
+            "drops"
+        }
+        fn recreate(
+            &mut self,
+            batch: &[SubProblem],
+            _: Option<std::time::Instant>,
+            _: &mut SolverRng,
+        ) -> Result<Vec<Solution>, StrategyError> {
+            Ok(batch
+                .iter()
+                .map(|s| {
+                    let mut routes = s.current().routes().to_vec();
+                    routes[0].pop();
+                    Solution::new(routes.into_iter().filter(|r| !r.is_empty()).collect())
+                })
+                .collect())
+        }
+    }
+    let problem = Problem::new(random_instance(30, 6));
+    let err = engine(&problem, Box::new(Overlapping)).run().unwrap_err();
+    assert!(matches!(err, EngineError::Contract { stage: "selector", .. }), "{err}");
+    let err = engine(&problem, Box::new(Disjoint::default()))
+        .with_recreate(Box::new(DropsACustomer))
+        .run()
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            EngineError::Infeasible {
+                stage: "recreate",
+                source: SolutionError::MissingCustomer { .. },
+                ..
+            }
+        ),
+        "{err}"
+    );
+    let err = Engine::new(&problem).run().unwrap_err();
+    assert!(matches!(err, EngineError::Missing("init")), "{err}");
+    let err = engine(&problem, Box::new(Disjoint::default()))
+        .with_stop(Stop::TargetCost(0.0))
+        .run()
+        .unwrap_err();
+    assert!(matches!(err, EngineError::Unbounded));
+}

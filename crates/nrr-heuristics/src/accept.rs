@@ -1,0 +1,178 @@
+//! Acceptance rules: simulated annealing (Metropolis), greedy, threshold accepting.
+//!
+//! Temperatures and thresholds are given as fractions of the *cost per customer* of the
+//! current solution, so one setting fits instances of any size and coordinate scale.
+
+use nrr_core::{AcceptContext, Acceptance, SolverRng};
+use rand::Rng;
+
+/// Cost per customer of the current solution: the unit of temperatures and thresholds.
+fn cost_scale(context: &AcceptContext) -> f64 {
+    (context.current / context.num_customers.max(1) as f64).max(f64::MIN_POSITIVE)
+}
+
+/// Geometric interpolation from `start` to `end` as `progress` goes from 0 to 1.
+fn geometric(start: f64, end: f64, progress: f64) -> f64 {
+    if start <= 0.0 || end <= 0.0 {
+        return start + (end - start) * progress;
+    }
+    start * (end / start).powf(progress)
+}
+
+/// Simulated annealing with the Metropolis rule: a better or equal candidate is always
+/// accepted, a worse one with probability `exp(-Δ / T)`.
+///
+/// `T` cools geometrically over the budget from `initial · c̄` to `final · c̄`, where `c̄` is the
+/// current cost per customer (defaults: 0.05 and 0.0005).
+///
+/// ```
+/// use nrr_core::{AcceptContext, Acceptance, SolverRng};
+/// use nrr_heuristics::accept::SimulatedAnnealing;
+/// use rand::SeedableRng;
+///
+/// let mut sa = SimulatedAnnealing::default();
+/// let mut rng = SolverRng::seed_from_u64(1);
+/// let better = AcceptContext { candidate: 99.0, current: 100.0, best: 100.0, progress: 0.5, num_customers: 10 };
+/// assert!(sa.accept(better, &mut rng));
+/// ```
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimulatedAnnealing {
+    initial: f64,
+    final_: f64,
+}
+
+impl Default for SimulatedAnnealing {
+    fn default() -> Self {
+        Self {
+            initial: 0.05,
+            final_: 0.0005,
+        }
+    }
+}
+
+impl SimulatedAnnealing {
+    /// Start temperature as a fraction of the cost per customer.
+    pub fn with_initial(mut self, fraction: f64) -> Self {
+        self.initial = fraction.max(0.0);
+        self
+    }
+
+    /// End temperature as a fraction of the cost per customer.
+    pub fn with_final(mut self, fraction: f64) -> Self {
+        self.final_ = fraction.max(0.0);
+        self
+    }
+
+    /// The temperature at a given context.
+    pub fn temperature(&self, context: &AcceptContext) -> f64 {
+        geometric(self.initial, self.final_, context.progress) * cost_scale(context)
+    }
+}
+
+impl Acceptance for SimulatedAnnealing {
+    fn name(&self) -> &str {
+        "sa"
+    }
+
+    fn accept(&mut self, context: AcceptContext, rng: &mut SolverRng) -> bool {
+        let delta = context.candidate - context.current;
+        if delta <= 0.0 {
+            return true;
+        }
+        let t = self.temperature(&context);
+        t > 0.0 && rng.random::<f64>() < (-delta / t).exp()
+    }
+}
+
+/// Accepts a candidate only if it is not worse than the current solution.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Greedy;
+
+impl Acceptance for Greedy {
+    fn name(&self) -> &str {
+        "greedy"
+    }
+
+    fn accept(&mut self, context: AcceptContext, _: &mut SolverRng) -> bool {
+        context.candidate <= context.current
+    }
+}
+
+/// Threshold accepting (Dueck & Scheuer): accepts any candidate worse by less than a threshold
+/// that shrinks linearly from `initial · c̄` to 0 over the budget (default 0.02).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ThresholdAccepting {
+    initial: f64,
+}
+
+impl Default for ThresholdAccepting {
+    fn default() -> Self {
+        Self { initial: 0.02 }
+    }
+}
+
+impl ThresholdAccepting {
+    /// Start threshold as a fraction of the cost per customer.
+    pub fn with_initial(mut self, fraction: f64) -> Self {
+        self.initial = fraction.max(0.0);
+        self
+    }
+}
+
+impl Acceptance for ThresholdAccepting {
+    fn name(&self) -> &str {
+        "threshold"
+    }
+
+    fn accept(&mut self, context: AcceptContext, _: &mut SolverRng) -> bool {
+        let threshold = self.initial * (1.0 - context.progress) * cost_scale(&context);
+        context.candidate - context.current <= threshold
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    fn ctx(candidate: f64, progress: f64) -> AcceptContext {
+        AcceptContext {
+            candidate,
+            current: 1000.0,
+            best: 1000.0,
+            progress,
+            num_customers: 100,
+        }
+    }
+
+    #[test]
+    fn metropolis_rate_matches_exp() {
+        let mut sa = SimulatedAnnealing::default().with_initial(0.1).with_final(0.1);
+        let mut rng = SolverRng::seed_from_u64(7);
+        // T = 0.1 * 10 = 1; delta = 1 -> p = e^-1
+        let hits = (0..20_000)
+            .filter(|_| sa.accept(ctx(1001.0, 0.3), &mut rng))
+            .count();
+        let rate = hits as f64 / 20_000.0;
+        assert!((rate - (-1.0f64).exp()).abs() < 0.015, "rate {rate}");
+    }
+
+    #[test]
+    fn temperature_cools_geometrically() {
+        let sa = SimulatedAnnealing::default().with_initial(0.1).with_final(0.001);
+        assert!((sa.temperature(&ctx(0.0, 0.0)) - 1.0).abs() < 1e-12);
+        assert!((sa.temperature(&ctx(0.0, 0.5)) - 0.1).abs() < 1e-12);
+        assert!((sa.temperature(&ctx(0.0, 1.0)) - 0.01).abs() < 1e-12);
+    }
+
+    #[test]
+    fn greedy_and_threshold() {
+        let mut rng = SolverRng::seed_from_u64(0);
+        assert!(Greedy.accept(ctx(1000.0, 0.0), &mut rng));
+        assert!(!Greedy.accept(ctx(1000.5, 0.0), &mut rng));
+        let mut ta = ThresholdAccepting::default().with_initial(0.1); // 1.0 at the start
+        assert!(ta.accept(ctx(1000.9, 0.0), &mut rng));
+        assert!(!ta.accept(ctx(1000.9, 0.5), &mut rng));
+        assert!(ta.accept(ctx(999.0, 1.0), &mut rng));
+    }
+}
