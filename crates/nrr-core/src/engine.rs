@@ -302,7 +302,13 @@ impl<'a> Run<'a> {
             return Err(EngineError::Unbounded);
         }
         let needs_init = engine.initial_solution.is_none()
-            || matches!(engine.restart, Some(Restart { from: RestartFrom::Fresh, .. }));
+            || matches!(
+                engine.restart,
+                Some(Restart {
+                    from: RestartFrom::Fresh,
+                    ..
+                })
+            );
         if needs_init && engine.init.is_none() {
             return Err(EngineError::Missing("init"));
         }
@@ -313,7 +319,9 @@ impl<'a> Run<'a> {
             scorer: engine.scorer.ok_or(EngineError::Missing("scorer"))?,
             selector: engine.selector.ok_or(EngineError::Missing("selector"))?,
             recreate: engine.recreate.ok_or(EngineError::Missing("recreate"))?,
-            acceptance: engine.acceptance.ok_or(EngineError::Missing("acceptance"))?,
+            acceptance: engine
+                .acceptance
+                .ok_or(EngineError::Missing("acceptance"))?,
             observers: engine.observers,
             initial_solution: engine.initial_solution,
             stop: engine.stop,
@@ -544,7 +552,11 @@ impl<'a> Run<'a> {
                 source,
             })?;
         if solutions.len() != batch.len() {
-            let msg = format!("{} solutions for {} sub-problems", solutions.len(), batch.len());
+            let msg = format!(
+                "{} solutions for {} sub-problems",
+                solutions.len(),
+                batch.len()
+            );
             return Err(self.contract("recreate", self.recreate.name(), msg));
         }
         let mut recreated = Vec::with_capacity(batch.len());
@@ -617,7 +629,9 @@ impl<'a> Run<'a> {
             for (a, &i) in selection.chosen.iter().enumerate() {
                 for &j in &selection.chosen[a + 1..] {
                     if i == j || subgraphs[i].overlaps(&subgraphs[j]) {
-                        let msg = format!("SGs {i} and {j} overlap but Keep::AllImproving needs disjoint SGs");
+                        let msg = format!(
+                            "SGs {i} and {j} overlap but Keep::AllImproving needs disjoint SGs"
+                        );
                         return Err(self.contract("selector", name, msg));
                     }
                 }

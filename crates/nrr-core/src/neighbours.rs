@@ -27,10 +27,11 @@ pub struct NeighbourLists {
 }
 
 impl NeighbourLists {
-    /// Builds the lists; `k` is capped at `n - 1` (every other customer).
+    /// Builds the lists; `k` is capped at `n - 1` (every other customer), so a one-customer
+    /// instance has empty lists.
     pub fn build(inst: &Instance, k: usize) -> Self {
         let n = inst.num_customers();
-        let k = k.min(n.saturating_sub(1)).max(usize::from(n == 1));
+        let k = k.min(n.saturating_sub(1));
         let mut flat = Vec::with_capacity((n + 1) * k);
         if k == 0 {
             return Self { k, flat };
@@ -49,7 +50,8 @@ impl NeighbourLists {
                         .map(|nn| (nn.distance, nn.item as NodeId + 1))
                         .filter(|&(_, c)| c != node),
                 );
-                // Ties broken by id so that the lists do not depend on the tree layout.
+                // Sorted by distance then id; which of several equidistant customers make the
+                // cut at the k-th place is the tree's (deterministic) choice.
                 found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                 flat.extend(found.iter().take(k).map(|&(_, c)| c));
             }
@@ -84,5 +86,43 @@ impl NeighbourLists {
     /// Heap memory used by the lists, in bytes.
     pub fn memory_bytes(&self) -> usize {
         self.flat.capacity() * std::mem::size_of::<NodeId>()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::Metric;
+    use nalgebra::Point2;
+
+    #[test]
+    fn one_customer_has_empty_lists() {
+        let coords = vec![Point2::new(0.0, 0.0), Point2::new(1.0, 1.0)];
+        let inst = Instance::new("one", coords, vec![0, 1], 1, Metric::Euclidean).unwrap();
+        let nb = NeighbourLists::build(&inst, 10);
+        assert_eq!(nb.k(), 0);
+        assert!(nb.of(0).is_empty() && nb.of(1).is_empty());
+    }
+
+    #[test]
+    fn kd_tree_lists_match_a_full_scan() {
+        let coords: Vec<_> = (0..200u32)
+            .map(|i| Point2::new(((i * 7919) % 1000) as f64, ((i * 104729) % 997) as f64))
+            .collect();
+        let mut demands = vec![1; 200];
+        demands[0] = 0;
+        let inst = Instance::new("grid", coords, demands, 5, Metric::Euclidean).unwrap();
+        let nb = NeighbourLists::build(&inst, 12);
+        for node in 0..200 {
+            let mut all: Vec<(f64, NodeId)> = inst
+                .customers()
+                .filter(|&c| c != node)
+                .map(|c| (inst.dist(node, c), c))
+                .collect();
+            all.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+            let want: Vec<f64> = all.iter().take(12).map(|p| p.0).collect();
+            let got: Vec<f64> = nb.of(node).iter().map(|&c| inst.dist(node, c)).collect();
+            assert_eq!(got, want, "node {node}");
+        }
     }
 }

@@ -12,10 +12,7 @@ fn softmax_weights(scores: &[f64], temperature: f64) -> Vec<f64> {
     let std = (scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n).sqrt();
     let scale = if std > 0.0 { std } else { 1.0 } * temperature.max(1e-12);
     let max = scores.iter().copied().fold(f64::NEG_INFINITY, f64::max);
-    scores
-        .iter()
-        .map(|s| ((s - max) / scale).exp())
-        .collect()
+    scores.iter().map(|s| ((s - max) / scale).exp()).collect()
 }
 
 /// Draws `k` distinct indices with probabilities proportional to `weights` (`O(k · len)`).
@@ -190,7 +187,10 @@ impl Selector for Disjoint {
             if chosen.len() == self.max {
                 break;
             }
-            if chosen.iter().all(|&c| !subgraphs[c].overlaps(&subgraphs[i])) {
+            if chosen
+                .iter()
+                .all(|&c| !subgraphs[c].overlaps(&subgraphs[i]))
+            {
                 chosen.push(i);
             }
         }

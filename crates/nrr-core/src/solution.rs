@@ -177,7 +177,10 @@ mod tests {
     #[test]
     fn validate_reports_each_kind_of_error() {
         let inst = line(3);
-        assert_eq!(Solution::new(vec![vec![1, 2], vec![3]]).validate(&inst), Ok(()));
+        assert_eq!(
+            Solution::new(vec![vec![1, 2], vec![3]]).validate(&inst),
+            Ok(())
+        );
         assert_eq!(
             Solution::new(vec![vec![1, 2], vec![2, 3]]).validate(&inst),
             Err(SolutionError::DuplicateCustomer {

@@ -61,7 +61,9 @@ impl Tour {
         let load = route_load(inst, &customers);
         let sum = customers
             .iter()
-            .fold(nalgebra::Vector2::zeros(), |acc, &c| acc + inst.coord(c).coords);
+            .fold(nalgebra::Vector2::zeros(), |acc, &c| {
+                acc + inst.coord(c).coords
+            });
         let centre = Point2::from(sum / customers.len().max(1) as f64);
         let key = tour_key(&customers);
         Self {

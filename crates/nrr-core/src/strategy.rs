@@ -20,8 +20,11 @@ pub trait InitialSolution {
     fn name(&self) -> &str;
 
     /// Returns a feasible solution of `problem` (the engine validates it).
-    fn initial(&mut self, problem: &Problem, rng: &mut SolverRng)
-    -> Result<Solution, StrategyError>;
+    fn initial(
+        &mut self,
+        problem: &Problem,
+        rng: &mut SolverRng,
+    ) -> Result<Solution, StrategyError>;
 }
 
 /// Cuts the current solution into candidate sub-graphs.
@@ -88,12 +91,7 @@ pub trait Selector {
     fn name(&self) -> &str;
 
     /// Chooses among `subgraphs` (never empty) given their `scores`.
-    fn select(
-        &mut self,
-        subgraphs: &[SubGraph],
-        scores: &[f64],
-        rng: &mut SolverRng,
-    ) -> Selection;
+    fn select(&mut self, subgraphs: &[SubGraph], scores: &[f64], rng: &mut SolverRng) -> Selection;
 }
 
 /// Rebuilds a batch of ruined SGs, each as a standalone CVRP.

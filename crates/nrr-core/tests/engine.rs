@@ -10,7 +10,12 @@ use std::rc::Rc;
 fn random_instance(n: usize, seed: u64) -> Instance {
     let mut rng = SolverRng::seed_from_u64(seed);
     let coords = (0..=n)
-        .map(|_| Point2::new(rng.random_range(0..1000) as f64, rng.random_range(0..1000) as f64))
+        .map(|_| {
+            Point2::new(
+                rng.random_range(0..1000) as f64,
+                rng.random_range(0..1000) as f64,
+            )
+        })
         .collect();
     let mut demands: Vec<u32> = (0..=n).map(|_| rng.random_range(1..=9)).collect();
     demands[0] = 0;
@@ -24,7 +29,9 @@ impl InitialSolution for Singletons {
         "singletons"
     }
     fn initial(&mut self, p: &Problem, _: &mut SolverRng) -> Result<Solution, StrategyError> {
-        Ok(Solution::new(p.instance().customers().map(|c| vec![c]).collect()))
+        Ok(Solution::new(
+            p.instance().customers().map(|c| vec![c]).collect(),
+        ))
     }
 }
 
@@ -243,7 +250,16 @@ fn broken_strategies_are_reported_not_trusted() {
     }
     let problem = Problem::new(random_instance(30, 6));
     let err = engine(&problem, Box::new(Overlapping)).run().unwrap_err();
-    assert!(matches!(err, EngineError::Contract { stage: "selector", .. }), "{err}");
+    assert!(
+        matches!(
+            err,
+            EngineError::Contract {
+                stage: "selector",
+                ..
+            }
+        ),
+        "{err}"
+    );
     let err = engine(&problem, Box::new(Disjoint::default()))
         .with_recreate(Box::new(DropsACustomer))
         .run()

@@ -147,7 +147,9 @@ mod tests {
 
     #[test]
     fn metropolis_rate_matches_exp() {
-        let mut sa = SimulatedAnnealing::default().with_initial(0.1).with_final(0.1);
+        let mut sa = SimulatedAnnealing::default()
+            .with_initial(0.1)
+            .with_final(0.1);
         let mut rng = SolverRng::seed_from_u64(7);
         // T = 0.1 * 10 = 1; delta = 1 -> p = e^-1
         let hits = (0..20_000)
@@ -159,7 +161,9 @@ mod tests {
 
     #[test]
     fn temperature_cools_geometrically() {
-        let sa = SimulatedAnnealing::default().with_initial(0.1).with_final(0.001);
+        let sa = SimulatedAnnealing::default()
+            .with_initial(0.1)
+            .with_final(0.001);
         assert!((sa.temperature(&ctx(0.0, 0.0)) - 1.0).abs() < 1e-12);
         assert!((sa.temperature(&ctx(0.0, 0.5)) - 0.1).abs() < 1e-12);
         assert!((sa.temperature(&ctx(0.0, 1.0)) - 0.01).abs() < 1e-12);

@@ -1,14 +1,18 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+//! `nrr-heuristics`: heuristic strategies for the `nrr-core` engine.
+//!
+//! Initial solutions (Clarke-Wright savings, sweep), sub-graph construction (sweep, tour_knn,
+//! add_nn), scoring without a model, recreate heuristics (best insertion, a strong sub-solver)
+//! and acceptance rules (simulated annealing, greedy, threshold accepting).
+#![deny(missing_docs)]
+pub mod accept;
+pub mod recreate;
+pub use recreate::{BestInsertion, InsertionOrder, IterationBudget, SisrRecreate};
+pub mod savings;
+pub mod scoring;
+pub mod subgraphs;
+pub mod sweep;
+pub use savings::Savings;
+pub use scoring::{PotentialScorer, RandomScorer};
+pub use subgraphs::{AddNn, AddNnRule, SweepSubGraphs, TourKnn};
+pub use sweep::{Sweep, SweepDirection};
+pub mod methods;

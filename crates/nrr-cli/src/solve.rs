@@ -1,0 +1,198 @@
+//! `nrr solve`: run one method on one CVRPLIB instance.
+
+use anyhow::{Context, bail};
+use indicatif::{ProgressBar, ProgressStyle};
+use nrr_core::{Event, Observer, Problem, RunResult, Stop};
+use nrr_heuristics::methods::{Method, solve};
+use serde::Serialize;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// Arguments of `nrr solve`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// The CVRPLIB `.vrp` file.
+    instance: PathBuf,
+    /// Wall-time budget in seconds (reading the file included).
+    #[arg(long, default_value_t = 10.0)]
+    time: f64,
+    /// Stop after this many iterations as well (for reproducible runs).
+    #[arg(long)]
+    iterations: Option<u64>,
+    /// Seed of the random number generator.
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Method: savings, sweep, rr or nrr-heuristic.
+    #[arg(long, default_value = "nrr-heuristic")]
+    method: Method,
+    /// Write the best solution as a CVRPLIB `.sol` file.
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// Write the anytime trajectory as CSV (`seconds,best_cost`).
+    #[arg(long)]
+    trajectory: Option<PathBuf>,
+    /// Print a machine-readable JSON summary instead of text.
+    #[arg(long)]
+    json: bool,
+}
+
+/// The machine-readable summary printed with `--json`.
+#[derive(Serialize)]
+struct Summary<'a> {
+    instance: &'a str,
+    customers: usize,
+    method: String,
+    seed: u64,
+    cost: f64,
+    routes: usize,
+    initial_cost: f64,
+    iterations: u64,
+    seconds: f64,
+    iterations_per_second: f64,
+    bks: Option<f64>,
+    gap_percent: Option<f64>,
+    interrupted: bool,
+    solution_file: Option<&'a Path>,
+}
+
+/// Shows the best cost and the budget used on a terminal.
+struct ProgressObserver {
+    bar: ProgressBar,
+}
+
+impl Observer for ProgressObserver {
+    fn observe(&mut self, event: &Event) {
+        match *event {
+            Event::Started { cost, .. } => self.bar.set_message(format!("best {cost:.0}")),
+            Event::NewBest { cost, .. } => self.bar.set_message(format!("best {cost:.0}")),
+            Event::Iteration { progress, .. } => self.bar.set_position((progress * 1000.0) as u64),
+            _ => {}
+        }
+    }
+}
+
+fn check_args(args: &Args) -> anyhow::Result<()> {
+    if !(args.time.is_finite() && args.time > 0.0) {
+        bail!(
+            "--time must be a positive number of seconds, got {}",
+            args.time
+        );
+    }
+    Ok(())
+}
+
+/// Runs `nrr solve`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let started = Instant::now();
+    check_args(&args)?;
+    let instance = nrr_data::read_vrp(&args.instance)?;
+    let bks = nrr_data::find_bks(&args.instance)
+        .with_context(|| format!("looking up the BKS of {}", args.instance.display()))?;
+    let problem = Problem::new(instance);
+
+    let interrupted = Arc::new(AtomicBool::new(false));
+    let flag = interrupted.clone();
+    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
+        .context("installing the Ctrl-C handler")?;
+    let budget = Duration::from_secs_f64(args.time).saturating_sub(started.elapsed());
+    let mut rules = vec![Stop::Time(budget), Stop::Interrupt(interrupted.clone())];
+    rules.extend(args.iterations.map(Stop::Iterations));
+
+    let bar = ProgressBar::new(1000);
+    bar.set_style(
+        ProgressStyle::with_template("{elapsed_precise} [{bar:30}] {percent:>3}% {msg}")
+            .expect("static template")
+            .progress_chars("=> "),
+    );
+    let observers: Vec<Box<dyn Observer>> = vec![Box::new(ProgressObserver { bar: bar.clone() })];
+    let result = solve(
+        args.method,
+        &problem,
+        Stop::any(rules),
+        args.seed,
+        observers,
+    )?;
+    bar.finish_and_clear();
+
+    if let Some(path) = &args.out {
+        nrr_data::write_sol(path, &result.solution, result.cost)?;
+    }
+    if let Some(path) = &args.trajectory {
+        write_trajectory(path, &result)?;
+    }
+    let summary = summarise(&args, &problem, &result, bks.map(|b| b.cost), &interrupted);
+    if args.json {
+        println!("{}", serde_json::to_string(&summary)?);
+    } else {
+        print_text(&summary);
+    }
+    Ok(())
+}
+
+fn summarise<'a>(
+    args: &'a Args,
+    problem: &'a Problem,
+    result: &RunResult,
+    bks: Option<f64>,
+    interrupted: &AtomicBool,
+) -> Summary<'a> {
+    let seconds = result.elapsed.as_secs_f64();
+    Summary {
+        instance: problem.instance().name(),
+        customers: problem.instance().num_customers(),
+        method: args.method.to_string(),
+        seed: args.seed,
+        cost: result.cost,
+        routes: result.solution.num_routes(),
+        initial_cost: result.initial_cost,
+        iterations: result.stats.iterations,
+        seconds,
+        iterations_per_second: result.stats.iterations as f64 / seconds.max(1e-9),
+        bks,
+        gap_percent: bks.map(|b| 100.0 * (result.cost - b) / b),
+        interrupted: interrupted.load(Ordering::Relaxed),
+        solution_file: args.out.as_deref(),
+    }
+}
+
+fn print_text(s: &Summary) {
+    println!("instance   {} ({} customers)", s.instance, s.customers);
+    println!("method     {} (seed {})", s.method, s.seed);
+    match (s.bks, s.gap_percent) {
+        (Some(bks), Some(gap)) => println!("cost       {} (BKS {bks}, gap {gap:.2} %)", s.cost),
+        _ => println!("cost       {}", s.cost),
+    }
+    println!("routes     {}", s.routes);
+    println!("initial    {}", s.initial_cost);
+    println!(
+        "iterations {} in {:.2} s ({:.1}/s){}",
+        s.iterations,
+        s.seconds,
+        s.iterations_per_second,
+        if s.interrupted { ", interrupted" } else { "" }
+    );
+    if let Some(path) = s.solution_file {
+        println!("solution   {}", path.display());
+    }
+}
+
+/// Writes `seconds,best_cost` rows to a temporary file, then renames it into place.
+fn write_trajectory(path: &Path, result: &RunResult) -> anyhow::Result<()> {
+    let tmp = path.with_extension("csv.tmp");
+    let write = || -> std::io::Result<()> {
+        let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        writeln!(out, "seconds,best_cost")?;
+        for p in &result.trajectory.points {
+            writeln!(out, "{:.6},{}", p.seconds, p.best_cost)?;
+        }
+        out.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        std::fs::rename(&tmp, path)
+    };
+    write().map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow::anyhow!("writing trajectory {}: {e}", path.display())
+    })
+}

@@ -1,0 +1,187 @@
+//! Named configurations of the engine: the construction heuristics alone, the paper's RR
+//! baseline and the NRR configuration with the heuristic sub-solver in place of POMO.
+
+use crate::accept::SimulatedAnnealing;
+use crate::{
+    BestInsertion, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep, SweepSubGraphs,
+    TourKnn,
+};
+use nrr_core::select::{Disjoint, Multi};
+use nrr_core::{
+    Engine, EngineError, Event, InitialSolution, Observer, Problem, Restart, RestartFrom,
+    RunResult, RunStats, SolverRng, Stop, Trajectory,
+};
+use rand::SeedableRng;
+use std::fmt;
+use std::str::FromStr;
+use std::time::Instant;
+
+/// A named solver configuration.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Method {
+    /// Clarke-Wright savings alone.
+    Savings,
+    /// The sweep construction alone.
+    Sweep,
+    /// The paper's RR baseline: savings init, random scores, tour_knn SGs, multi selection (8),
+    /// best-insertion recreate, simulated annealing.
+    Rr,
+    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init,
+    /// disjoint sweep SGs, potential scores, disjoint selection (16), simulated annealing.
+    NrrHeuristic,
+}
+
+impl Method {
+    /// Every method, in the order of the list above.
+    pub const ALL: [Method; 4] = [
+        Method::Savings,
+        Method::Sweep,
+        Method::Rr,
+        Method::NrrHeuristic,
+    ];
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Method::Savings => "savings",
+            Method::Sweep => "sweep",
+            Method::Rr => "rr",
+            Method::NrrHeuristic => "nrr-heuristic",
+        }
+    }
+
+    /// Whether the method only constructs a solution (no ruin-recreate loop).
+    pub fn is_construction(self) -> bool {
+        matches!(self, Method::Savings | Method::Sweep)
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Method {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+                format!("unknown method {s:?}; expected one of {}", names.join(", "))
+            })
+    }
+}
+
+/// Restart rule of the loop methods: back to the best solution after 25 iterations without a
+/// new best (the paper's 25; restarting from the best beat fresh sweep solutions here).
+pub const RESTART: Restart = Restart {
+    after: 25,
+    from: RestartFrom::Best,
+};
+
+/// The engine of a loop method, without stop rule, seed or observers; `None` for the
+/// construction methods.
+///
+/// ```
+/// use nrr_core::{Problem, Stop};
+/// use nrr_heuristics::methods::{Method, engine};
+/// let inst = nrr_data::read_vrp("../../data/A-n32-k5.vrp".as_ref()).unwrap();
+/// let problem = Problem::new(inst);
+/// let result = engine(Method::NrrHeuristic, &problem)
+///     .unwrap()
+///     .with_stop(Stop::Iterations(5))
+///     .with_seed(1)
+///     .run()?;
+/// assert!(result.cost <= result.initial_cost);
+/// # Ok::<(), nrr_core::EngineError>(())
+/// ```
+pub fn engine(method: Method, problem: &Problem) -> Option<Engine<'_>> {
+    let base = Engine::new(problem)
+        .with_init(Box::new(Savings::default()))
+        .with_acceptance(Box::new(SimulatedAnnealing::default()))
+        .with_restart(Some(RESTART));
+    match method {
+        Method::Savings | Method::Sweep => None,
+        Method::Rr => Some(
+            base.with_subgraphs(Box::new(TourKnn::default()))
+                .with_scorer(Box::new(RandomScorer))
+                .with_selector(Box::new(Multi::default()))
+                .with_recreate(Box::new(BestInsertion::default())),
+        ),
+        Method::NrrHeuristic => Some(
+            base.with_subgraphs(Box::new(SweepSubGraphs::default()))
+                .with_scorer(Box::new(PotentialScorer::default()))
+                .with_selector(Box::new(Disjoint::default()))
+                .with_recreate(Box::new(SisrRecreate::default())),
+        ),
+    }
+}
+
+/// Runs `method` on `problem` until `stop` and returns the validated best solution.
+pub fn solve<'a>(
+    method: Method,
+    problem: &'a Problem,
+    stop: Stop,
+    seed: u64,
+    observers: Vec<Box<dyn Observer + 'a>>,
+) -> Result<RunResult, EngineError> {
+    let Some(mut engine) = engine(method, problem) else {
+        let init: Box<dyn InitialSolution> = match method {
+            Method::Sweep => Box::new(Sweep::default()),
+            _ => Box::new(Savings::default()),
+        };
+        return construct(init, problem, seed, observers);
+    };
+    for o in observers {
+        engine = engine.add_observer(o);
+    }
+    engine.with_stop(stop).with_seed(seed).run()
+}
+
+/// Runs a construction heuristic alone, reported like an engine run with zero iterations.
+pub fn construct<'a>(
+    mut init: Box<dyn InitialSolution>,
+    problem: &'a Problem,
+    seed: u64,
+    mut observers: Vec<Box<dyn Observer + 'a>>,
+) -> Result<RunResult, EngineError> {
+    let start = Instant::now();
+    let mut rng = SolverRng::seed_from_u64(seed);
+    let solution = init
+        .initial(problem, &mut rng)
+        .map_err(|source| EngineError::Strategy {
+            stage: "init",
+            name: init.name().to_string(),
+            source,
+        })?;
+    solution
+        .validate(problem.instance())
+        .map_err(|source| EngineError::Infeasible {
+            stage: "init",
+            name: init.name().to_string(),
+            source,
+        })?;
+    let cost = solution.cost(problem.instance());
+    let elapsed = start.elapsed();
+    let event = Event::Started { elapsed, cost };
+    let mut trajectory = Trajectory::default();
+    trajectory.observe(&event);
+    for o in &mut observers {
+        o.observe(&event);
+    }
+    Ok(RunResult {
+        solution,
+        cost,
+        initial_cost: cost,
+        trajectory,
+        stats: RunStats {
+            time_init: elapsed,
+            ..RunStats::default()
+        },
+        elapsed,
+    })
+}

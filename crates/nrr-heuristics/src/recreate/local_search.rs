@@ -1,0 +1,309 @@
+//! Neighbour-restricted local search for small CVRPs: relocate, swap, 2-opt (intra-route)
+//! and 2-opt* (inter-route), each move creating an edge between a customer and one of its
+//! nearest neighbours; best move per pair, first improving pair, until a local optimum.
+
+use super::matrix::DistanceMatrix;
+use super::plan::Plan;
+
+/// Safety cap on improvement passes (a pass scans every customer's neighbours once).
+const MAX_PASSES: usize = 1000;
+
+/// One improving move for a pair `(u, v)`; see [`LocalSearch::best_move`] for their shapes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Move {
+    /// Move `u` between `v` and its successor.
+    RelocateAfter,
+    /// Move `u` between `v`'s predecessor and `v`.
+    RelocateBefore,
+    /// Exchange `u` and `v`.
+    Swap,
+    /// Same route, `a < b`: reverse `a+1..=b` (new edges `(x, y)`, `(succ x, succ y)`).
+    TwoOptSucc,
+    /// Same route, `a < b`: reverse `a..b` (new edges `(pred x, pred y)`, `(x, y)`).
+    TwoOptPred,
+    /// Different routes: `r1[..=i] + rev(r2[..=j])`, `rev(r1[i+1..]) + r2[j+1..]`.
+    StarHeads,
+    /// Different routes: `r1[..=i] + r2[j..]`, `r2[..j] + r1[i+1..]`.
+    StarUThenV,
+    /// Different routes: `r2[..=j] + r1[i..]`, `r1[..i] + r2[j+1..]`.
+    StarVThenU,
+    /// Different routes: `r1[..i] + rev(r2[..j])`, `rev(r1[i..]) + r2[j..]`.
+    StarTails,
+}
+
+/// Local search state over one [`Plan`]: positions and prefix loads of every customer.
+pub(crate) struct LocalSearch<'a> {
+    m: &'a DistanceMatrix,
+    neighbours: &'a [Vec<u32>],
+    k: usize,
+    eps: f64,
+    pos: Vec<u32>,
+    prefix: Vec<Vec<u32>>,
+}
+
+#[inline]
+fn prev(route: &[u32], i: usize) -> u32 {
+    if i == 0 { 0 } else { route[i - 1] }
+}
+
+#[inline]
+fn next(route: &[u32], i: usize) -> u32 {
+    if i + 1 < route.len() { route[i + 1] } else { 0 }
+}
+
+impl<'a> LocalSearch<'a> {
+    /// A local search using the first `k` entries of each customer's neighbour list
+    /// (`neighbours[c - 1]`, closest first).
+    pub fn new(m: &'a DistanceMatrix, neighbours: &'a [Vec<u32>], k: usize) -> Self {
+        Self {
+            m,
+            neighbours,
+            k,
+            eps: 1e-9 * m.max_dist().max(1.0),
+            pos: vec![0; m.num_nodes()],
+            prefix: Vec::new(),
+        }
+    }
+
+    /// Improves `plan` (every customer routed) until no move improves; customers are scanned
+    /// in `order`. Returns whether anything changed. The plan's cost is recomputed.
+    pub fn run(&mut self, plan: &mut Plan, order: &[u32]) -> bool {
+        self.prefix.resize(plan.routes.len(), Vec::new());
+        for r in 0..plan.routes.len() {
+            self.refresh(plan, r);
+        }
+        let mut changed = false;
+        for _ in 0..MAX_PASSES {
+            let mut improved = false;
+            for &u in order {
+                let nb = &self.neighbours[u as usize - 1];
+                for &v in &nb[..self.k.min(nb.len())] {
+                    if let Some((mv, delta)) = self.best_move(plan, u, v)
+                        && delta < -self.eps
+                    {
+                        self.apply(plan, u, v, mv);
+                        plan.cost += delta;
+                        improved = true;
+                    }
+                }
+            }
+            if !improved {
+                break;
+            }
+            changed = true;
+        }
+        plan.recompute_cost(self.m);
+        changed
+    }
+
+    /// Recomputes positions, route ids, prefix loads and load of route `r`.
+    fn refresh(&mut self, plan: &mut Plan, r: usize) {
+        let prefix = &mut self.prefix[r];
+        prefix.clear();
+        let mut load = 0;
+        for (i, &c) in plan.routes[r].iter().enumerate() {
+            self.pos[c as usize] = i as u32;
+            plan.route_of[c as usize] = r as u32;
+            load += self.m.demand(c);
+            prefix.push(load);
+        }
+        plan.loads[r] = load;
+    }
+
+    /// The best move creating edge `(u, v)` and its cost change.
+    fn best_move(&self, plan: &Plan, u: u32, v: u32) -> Option<(Move, f64)> {
+        let m = self.m;
+        let d = |a: u32, b: u32| m.get(a, b);
+        let cap = m.capacity();
+        let (r1, r2) = (
+            plan.route_of[u as usize] as usize,
+            plan.route_of[v as usize] as usize,
+        );
+        let (i, j) = (self.pos[u as usize] as usize, self.pos[v as usize] as usize);
+        let (route1, route2) = (&plan.routes[r1], &plan.routes[r2]);
+        let (pu, su, pv, sv) = (
+            prev(route1, i),
+            next(route1, i),
+            prev(route2, j),
+            next(route2, j),
+        );
+        let (du, dv) = (m.demand(u), m.demand(v));
+        let mut best: Option<(Move, f64)> = None;
+        let mut consider = |mv: Move, delta: f64| {
+            if best.is_none_or(|(_, b)| delta < b) {
+                best = Some((mv, delta));
+            }
+        };
+
+        let same = r1 == r2;
+        let remove_u = d(pu, su) - d(pu, u) - d(u, su);
+        if same || plan.loads[r2] + du <= cap {
+            if v != pu {
+                consider(
+                    Move::RelocateAfter,
+                    remove_u + d(v, u) + d(u, sv) - d(v, sv),
+                );
+            }
+            if v != su {
+                consider(
+                    Move::RelocateBefore,
+                    remove_u + d(pv, u) + d(u, v) - d(pv, v),
+                );
+            }
+        }
+        let adjacent = same && (i + 1 == j || j + 1 == i);
+        if !adjacent
+            && (same || (plan.loads[r1] - du + dv <= cap && plan.loads[r2] - dv + du <= cap))
+        {
+            let delta = d(pu, v) + d(v, su) - d(pu, u) - d(u, su) + d(pv, u) + d(u, sv)
+                - d(pv, v)
+                - d(v, sv);
+            consider(Move::Swap, delta);
+        }
+        if same {
+            let (a, b) = if i < j { (i, j) } else { (j, i) };
+            if b > a + 1 {
+                let (x, y) = (route1[a], route1[b]);
+                let (px, sx, py, sy) = (
+                    prev(route1, a),
+                    next(route1, a),
+                    prev(route1, b),
+                    next(route1, b),
+                );
+                consider(Move::TwoOptSucc, d(x, y) + d(sx, sy) - d(x, sx) - d(y, sy));
+                consider(Move::TwoOptPred, d(px, py) + d(x, y) - d(px, x) - d(py, y));
+            }
+        } else {
+            let (l1, l2) = (plan.loads[r1], plan.loads[r2]);
+            let (p1, p2) = (self.prefix[r1][i], self.prefix[r2][j]);
+            let duv = d(u, v);
+            // Loads of the first new route for each variant; the second is the rest.
+            let total = l1 + l2;
+            let fits = |first: u32| first <= cap && total - first <= cap;
+            if fits(p1 + p2) {
+                consider(Move::StarHeads, duv + d(su, sv) - d(u, su) - d(v, sv));
+            }
+            if fits(p1 + l2 - p2 + dv) {
+                consider(Move::StarUThenV, duv + d(pv, su) - d(u, su) - d(pv, v));
+            }
+            if fits(p2 + l1 - p1 + du) {
+                consider(Move::StarVThenU, duv + d(pu, sv) - d(pu, u) - d(v, sv));
+            }
+            if fits(p1 - du + p2 - dv) {
+                consider(Move::StarTails, d(pu, pv) + duv - d(pu, u) - d(pv, v));
+            }
+        }
+        best
+    }
+
+    fn apply(&mut self, plan: &mut Plan, u: u32, v: u32, mv: Move) {
+        let (r1, r2) = (
+            plan.route_of[u as usize] as usize,
+            plan.route_of[v as usize] as usize,
+        );
+        let (i, j) = (self.pos[u as usize] as usize, self.pos[v as usize] as usize);
+        match mv {
+            Move::RelocateAfter | Move::RelocateBefore => {
+                plan.routes[r1].remove(i);
+                let jj = if r1 == r2 && j > i { j - 1 } else { j };
+                let at = if mv == Move::RelocateAfter {
+                    jj + 1
+                } else {
+                    jj
+                };
+                plan.routes[r2].insert(at, u);
+            }
+            Move::Swap => {
+                plan.routes[r1][i] = v;
+                plan.routes[r2][j] = u;
+            }
+            Move::TwoOptSucc | Move::TwoOptPred => {
+                let (a, b) = if i < j { (i, j) } else { (j, i) };
+                let range = if mv == Move::TwoOptSucc {
+                    a + 1..b + 1
+                } else {
+                    a..b
+                };
+                plan.routes[r1][range].reverse();
+            }
+            _ => {
+                let a = std::mem::take(&mut plan.routes[r1]);
+                let b = std::mem::take(&mut plan.routes[r2]);
+                let (x, y): (Vec<u32>, Vec<u32>) = match mv {
+                    Move::StarHeads => (
+                        a[..=i]
+                            .iter()
+                            .chain(b[..=j].iter().rev())
+                            .copied()
+                            .collect(),
+                        a[i + 1..]
+                            .iter()
+                            .rev()
+                            .chain(&b[j + 1..])
+                            .copied()
+                            .collect(),
+                    ),
+                    Move::StarUThenV => (
+                        a[..=i].iter().chain(&b[j..]).copied().collect(),
+                        b[..j].iter().chain(&a[i + 1..]).copied().collect(),
+                    ),
+                    Move::StarVThenU => (
+                        b[..=j].iter().chain(&a[i..]).copied().collect(),
+                        a[..i].iter().chain(&b[j + 1..]).copied().collect(),
+                    ),
+                    _ => (
+                        a[..i].iter().chain(b[..j].iter().rev()).copied().collect(),
+                        a[i..].iter().rev().chain(&b[j..]).copied().collect(),
+                    ),
+                };
+                plan.routes[r1] = x;
+                plan.routes[r2] = y;
+            }
+        }
+        self.refresh(plan, r1);
+        if r2 != r1 {
+            self.refresh(plan, r2);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::{Instance, Metric};
+    use rand::{Rng, SeedableRng};
+
+    fn random_instance(n: usize, seed: u64) -> Instance {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let coords = (0..=n)
+            .map(|_| Point2::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
+            .collect();
+        let mut demands: Vec<u32> = (0..=n).map(|_| rng.random_range(1..10)).collect();
+        demands[0] = 0;
+        Instance::new("ls", coords, demands, 30, Metric::RoundedEuclidean).unwrap()
+    }
+
+    #[test]
+    fn local_search_keeps_feasibility_and_tracks_cost() {
+        for seed in 0..20 {
+            let inst = random_instance(40, seed);
+            let m = DistanceMatrix::new(&inst);
+            let nb = m.nearest_customers(10);
+            let routes: Vec<Vec<u32>> = (1..=40).map(|c| vec![c]).collect();
+            let mut plan = Plan::from_routes(&m, &routes);
+            let before = plan.cost;
+            let order: Vec<u32> = (1..=40).collect();
+            let mut ls = LocalSearch::new(&m, &nb, 10);
+            assert!(ls.run(&mut plan, &order));
+            let sol = plan.to_solution();
+            sol.validate(&inst).unwrap();
+            assert!((sol.cost(&inst) - plan.cost).abs() < 1e-6);
+            assert!(plan.cost < before);
+            // Cost tracked by deltas matches the recomputation before the final refresh.
+            let mut again = plan.clone();
+            assert!(!ls.run(&mut again, &order), "a local optimum stays put");
+            assert_eq!(again.cost, plan.cost);
+        }
+    }
+}

@@ -1,0 +1,40 @@
+//! Recreate strategies: rebuild a batch of ruined sub-graphs, each a standalone CVRP.
+//!
+//! - [`BestInsertion`]: the paper's RR baseline, cheapest insertion from empty routes;
+//! - [`SisrRecreate`]: a strong heuristic sub-solver (SISR under simulated annealing plus a
+//!   local search), warm-started from the current tours so that it never makes them worse;
+//!   the yardstick a neural recreate has to beat;
+//! - [`DistanceMatrix`]: the dense distance matrix both use on sub-instances.
+//!
+//! Both solve a batch in parallel with rayon, each sub-problem with its own `ChaCha8Rng` seeded
+//! from the caller's rng in batch order before the parallel section, so that the results do not
+//! depend on the number of threads.
+
+mod insertion;
+mod local_search;
+mod matrix;
+mod plan;
+mod savings;
+mod subsolver;
+
+pub use insertion::{BestInsertion, InsertionOrder};
+pub use matrix::DistanceMatrix;
+pub use subsolver::{IterationBudget, SisrRecreate};
+
+use nrr_core::{Solution, SolverRng, SubProblem};
+use rand::{Rng, SeedableRng};
+use rayon::prelude::*;
+
+/// Solves every sub-problem with `solve`, in parallel, one rng per sub-problem seeded from
+/// `rng` in batch order; results in batch order.
+fn solve_batch<F>(batch: &[SubProblem], rng: &mut SolverRng, solve: F) -> Vec<Solution>
+where
+    F: Fn(&SubProblem, &mut SolverRng) -> Solution + Sync,
+{
+    let seeds: Vec<u64> = batch.iter().map(|_| rng.random()).collect();
+    batch
+        .par_iter()
+        .zip(seeds)
+        .map(|(sub, seed)| solve(sub, &mut SolverRng::seed_from_u64(seed)))
+        .collect()
+}

@@ -1,0 +1,295 @@
+//! The working solution of the recreate heuristics: routes over a [`DistanceMatrix`] with
+//! their loads, the route of every customer and the total cost, plus cheapest insertion.
+
+use super::matrix::DistanceMatrix;
+use nrr_core::{Solution, SolverRng};
+use rand::Rng;
+
+/// Marks a customer that is in no route.
+pub(crate) const UNROUTED: u32 = u32::MAX;
+
+/// Routes of a sub-instance under construction or improvement. Empty routes may stay in the
+/// list (their slot is reused); [`Plan::to_solution`] drops them.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub(crate) struct Plan {
+    pub routes: Vec<Vec<u32>>,
+    pub loads: Vec<u32>,
+    /// Route index of every node (`route_of[0]` is unused), [`UNROUTED`] if removed.
+    pub route_of: Vec<u32>,
+    pub cost: f64,
+}
+
+impl Plan {
+    /// No routes, every customer unrouted.
+    pub fn empty(m: &DistanceMatrix) -> Self {
+        Self {
+            routes: Vec::new(),
+            loads: Vec::new(),
+            route_of: vec![UNROUTED; m.num_nodes()],
+            cost: 0.0,
+        }
+    }
+
+    /// The plan of a solution's routes (assumed feasible).
+    pub fn from_routes(m: &DistanceMatrix, routes: &[Vec<u32>]) -> Self {
+        let mut plan = Self::empty(m);
+        for r in routes.iter().filter(|r| !r.is_empty()) {
+            let id = plan.routes.len() as u32;
+            for &c in r {
+                plan.route_of[c as usize] = id;
+            }
+            plan.loads.push(m.route_load(r));
+            plan.routes.push(r.clone());
+        }
+        plan.recompute_cost(m);
+        plan
+    }
+
+    /// Recomputes the total cost from the matrix (drops accumulated rounding noise).
+    pub fn recompute_cost(&mut self, m: &DistanceMatrix) {
+        self.cost = self.routes.iter().map(|r| m.route_cost(r)).sum();
+    }
+
+    /// The non-empty routes as a [`Solution`].
+    pub fn to_solution(&self) -> Solution {
+        Solution::new(
+            self.routes
+                .iter()
+                .filter(|r| !r.is_empty())
+                .cloned()
+                .collect(),
+        )
+    }
+
+    /// Number of non-empty routes.
+    pub fn num_used_routes(&self) -> usize {
+        self.routes.iter().filter(|r| !r.is_empty()).count()
+    }
+
+    /// Puts `c` alone on a route (reusing an empty slot if there is one).
+    pub fn open_route(&mut self, m: &DistanceMatrix, c: u32) {
+        let id = match self.routes.iter().position(|r| r.is_empty()) {
+            Some(id) => id,
+            None => {
+                self.routes.push(Vec::new());
+                self.loads.push(0);
+                self.routes.len() - 1
+            }
+        };
+        self.routes[id].push(c);
+        self.loads[id] = m.demand(c);
+        self.route_of[c as usize] = id as u32;
+        self.cost += 2.0 * m.get(0, c);
+    }
+
+    /// Inserts `c` at `pos` of route `r` with known cost change `delta`.
+    pub fn insert_at(&mut self, m: &DistanceMatrix, c: u32, r: usize, pos: usize, delta: f64) {
+        self.routes[r].insert(pos, c);
+        self.loads[r] += m.demand(c);
+        self.route_of[c as usize] = r as u32;
+        self.cost += delta;
+    }
+
+    /// Removes the customers at the given (sorted, distinct) positions of route `r` and
+    /// appends them to `removed`; the cost is updated.
+    pub fn remove_positions(
+        &mut self,
+        m: &DistanceMatrix,
+        r: usize,
+        positions: std::ops::Range<usize>,
+        keep: std::ops::Range<usize>,
+        removed: &mut Vec<u32>,
+    ) {
+        let before = m.route_cost(&self.routes[r]);
+        let route = &mut self.routes[r];
+        let mut write = 0;
+        for read in 0..route.len() {
+            let c = route[read];
+            if positions.contains(&read) && !keep.contains(&read) {
+                removed.push(c);
+                self.loads[r] -= m.demand(c);
+                self.route_of[c as usize] = UNROUTED;
+            } else {
+                route[write] = c;
+                write += 1;
+            }
+        }
+        route.truncate(write);
+        self.cost += m.route_cost(&self.routes[r]) - before;
+    }
+
+    /// Cheapest feasible insertion of `c` over all non-empty routes, skipping each position
+    /// with the blinker's probability. Returns `(route, position, delta)`.
+    pub fn best_insertion(
+        &self,
+        m: &DistanceMatrix,
+        c: u32,
+        blinker: &mut Blinker,
+        rng: &mut SolverRng,
+    ) -> Option<(usize, usize, f64)> {
+        let demand = m.demand(c);
+        let cap = m.capacity();
+        let dc = m.row(c);
+        let mut best: Option<(usize, usize, f64)> = None;
+        let mut best_delta = f64::INFINITY;
+        for (r, route) in self.routes.iter().enumerate() {
+            if route.is_empty() || self.loads[r] + demand > cap {
+                continue;
+            }
+            let found = if blinker.skip_clear(route.len() + 1) {
+                cheapest_position(m, dc, route)
+            } else {
+                cheapest_position_blinking(m, dc, route, blinker, rng)
+            };
+            if let Some((pos, delta)) = found
+                && delta < best_delta
+            {
+                best_delta = delta;
+                best = Some((r, pos, delta));
+            }
+        }
+        best
+    }
+
+    /// Inserts `c` at its cheapest position (see [`Plan::best_insertion`]), or on a new route
+    /// when none is feasible.
+    pub fn insert_cheapest(
+        &mut self,
+        m: &DistanceMatrix,
+        c: u32,
+        blinker: &mut Blinker,
+        rng: &mut SolverRng,
+    ) {
+        match self.best_insertion(m, c, blinker, rng) {
+            Some((r, pos, delta)) => self.insert_at(m, c, r, pos, delta),
+            None => self.open_route(m, c),
+        }
+    }
+}
+
+/// The cheapest position to insert the customer whose distance row is `dc` into `route`.
+#[inline]
+fn cheapest_position(m: &DistanceMatrix, dc: &[f64], route: &[u32]) -> Option<(usize, f64)> {
+    let mut best = (0, f64::INFINITY);
+    let mut prev = 0u32;
+    let mut d_prev = dc[0];
+    for (pos, &next) in route.iter().enumerate() {
+        let d_next = dc[next as usize];
+        let delta = d_prev + d_next - m.get(prev, next);
+        if delta < best.1 {
+            best = (pos, delta);
+        }
+        prev = next;
+        d_prev = d_next;
+    }
+    let delta = d_prev + dc[0] - m.get(prev, 0);
+    if delta < best.1 {
+        best = (route.len(), delta);
+    }
+    best.1.is_finite().then_some(best)
+}
+
+/// [`cheapest_position`] with each position skipped by the blinker.
+fn cheapest_position_blinking(
+    m: &DistanceMatrix,
+    dc: &[f64],
+    route: &[u32],
+    blinker: &mut Blinker,
+    rng: &mut SolverRng,
+) -> Option<(usize, f64)> {
+    let mut best = (0, f64::INFINITY);
+    let mut prev = 0u32;
+    for (pos, &next) in route.iter().chain(std::iter::once(&0)).enumerate() {
+        if !blinker.blink(rng) {
+            let delta = dc[prev as usize] + dc[next as usize] - m.get(prev, next);
+            if delta < best.1 {
+                best = (pos, delta);
+            }
+        }
+        prev = next;
+    }
+    best.1.is_finite().then_some(best)
+}
+
+/// Skips insertion positions independently with a fixed probability ("blinks"), drawing the
+/// gap to the next blink from a geometric law so that the rng is called once per blink.
+#[derive(Debug, Clone)]
+pub(crate) struct Blinker {
+    log_keep: f64,
+    left: u64,
+}
+
+impl Blinker {
+    /// A blinker that never blinks.
+    pub fn never() -> Self {
+        Self {
+            log_keep: 0.0,
+            left: u64::MAX,
+        }
+    }
+
+    /// Blinks each position with probability `rate` (`0` = never).
+    pub fn new(rate: f64, rng: &mut SolverRng) -> Self {
+        if rate <= 0.0 {
+            return Self::never();
+        }
+        let mut b = Self {
+            log_keep: (1.0 - rate.min(1.0 - 1e-12)).ln(),
+            left: 0,
+        };
+        b.left = b.gap(rng);
+        b
+    }
+
+    fn gap(&self, rng: &mut SolverRng) -> u64 {
+        let u: f64 = 1.0 - rng.random::<f64>(); // in (0, 1]
+        let g = (u.ln() / self.log_keep).floor();
+        if g.is_finite() && g < 1e18 {
+            g as u64
+        } else {
+            u64::MAX
+        }
+    }
+
+    /// If none of the next `positions` positions blinks, consumes them and returns `true`;
+    /// otherwise changes nothing and returns `false`.
+    #[inline]
+    pub fn skip_clear(&mut self, positions: usize) -> bool {
+        let positions = positions as u64;
+        if self.left >= positions {
+            self.left -= positions;
+            true
+        } else {
+            false
+        }
+    }
+
+    /// Whether the next position is skipped.
+    #[inline]
+    pub fn blink(&mut self, rng: &mut SolverRng) -> bool {
+        if self.left > 0 {
+            self.left -= 1;
+            false
+        } else {
+            self.left = self.gap(rng);
+            true
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::SeedableRng;
+
+    #[test]
+    fn blink_rate_is_about_right() {
+        let mut rng = SolverRng::seed_from_u64(3);
+        let mut b = Blinker::new(0.05, &mut rng);
+        let blinks = (0..200_000).filter(|_| b.blink(&mut rng)).count();
+        let rate = blinks as f64 / 200_000.0;
+        assert!((rate - 0.05).abs() < 0.005, "rate {rate}");
+        let mut never = Blinker::never();
+        assert!((0..10_000).all(|_| !never.blink(&mut rng)));
+    }
+}

@@ -1,0 +1,352 @@
+//! A strong heuristic sub-solver: SISR ruin-recreate under simulated annealing, warm-started
+//! from the sub-problem's current tours, finished by a neighbour-restricted local search.
+
+use super::local_search::LocalSearch;
+use super::matrix::DistanceMatrix;
+use super::plan::{Blinker, Plan, UNROUTED};
+use super::savings::savings_routes;
+use super::solve_batch;
+use nrr_core::{Instance, Recreate, Solution, SolverRng, StrategyError, SubProblem};
+use rand::Rng;
+use rand::seq::SliceRandom;
+use std::time::Instant;
+
+/// How many SISR iterations [`SisrRecreate`] runs per sub-problem.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum IterationBudget {
+    /// The same number for every sub-problem.
+    Fixed(u64),
+    /// This many per customer of the sub-problem (rounded up).
+    PerCustomer(f64),
+}
+
+impl IterationBudget {
+    /// The iteration count for a sub-problem of `n` customers.
+    pub fn for_customers(self, n: usize) -> u64 {
+        match self {
+            IterationBudget::Fixed(k) => k,
+            IterationBudget::PerCustomer(f) => (f.max(0.0) * n as f64).ceil() as u64,
+        }
+    }
+}
+
+/// Length of the neighbour lists used to pick the strings to remove.
+const RUIN_NEIGHBOURS: usize = 40;
+/// Iterations between two looks at the clock.
+const CLOCK_EVERY: u64 = 64;
+
+/// Slack Induction by String Removals (Christiaens & Vanden Berghe, 2020) as a sub-solver.
+///
+/// Per sub-problem: a dense [`DistanceMatrix`](super::DistanceMatrix) is built; the warm start
+/// ([`SubProblem::current`]) and, optionally, a Clarke-Wright savings solution are improved by
+/// the local search and the better one starts a simulated annealing over SISR moves (remove
+/// 1..=k_s strings, or split strings, of adjacent tours around a random seed customer; reinsert
+/// the removed customers one by one, in random / largest-demand / farthest / closest order with
+/// weights 4/4/2/1, at their cheapest feasible position with positions skipped at the blink
+/// rate). The temperature falls geometrically from `start_temperature` to `end_temperature`,
+/// both multiples of the start's mean edge length. The best solution then goes through a local
+/// search (relocate, swap, 2-opt, 2-opt* over the nearest neighbours) to a local optimum.
+///
+/// Guarantees: every result is feasible; it never costs more than a feasible warm start (the
+/// warm start itself is returned when nothing better was found). Deterministic given the rng
+/// and thread-count independent: one `ChaCha8Rng` per sub-problem, seeded from `rng` before the
+/// parallel section. Only the deadline (checked every 64 iterations) makes runs time-dependent.
+///
+/// ```
+/// use nrr_core::Recreate;
+/// use nrr_heuristics::recreate::{IterationBudget, SisrRecreate};
+///
+/// let recreate = SisrRecreate::new()
+///     .with_iterations(IterationBudget::Fixed(2000))
+///     .with_blink_rate(0.01);
+/// assert_eq!(recreate.name(), "sisr");
+/// ```
+#[derive(Debug, Clone)]
+pub struct SisrRecreate {
+    iterations: IterationBudget,
+    avg_removed: f64,
+    max_string_len: f64,
+    split_rate: f64,
+    split_depth: f64,
+    blink_rate: f64,
+    start_temperature: f64,
+    end_temperature: f64,
+    savings_start: bool,
+    local_search: bool,
+    neighbours: usize,
+}
+
+impl Default for SisrRecreate {
+    fn default() -> Self {
+        Self {
+            iterations: IterationBudget::PerCustomer(20.0),
+            avg_removed: 10.0,
+            max_string_len: 10.0,
+            split_rate: 0.5,
+            split_depth: 0.01,
+            blink_rate: 0.01,
+            start_temperature: 0.1,
+            end_temperature: 0.005,
+            savings_start: false,
+            local_search: true,
+            neighbours: 20,
+        }
+    }
+}
+
+impl SisrRecreate {
+    /// The sub-solver with its default parameters (see the `with_*` methods).
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    /// SISR iterations per sub-problem (default `PerCustomer(20.0)`).
+    pub fn with_iterations(mut self, budget: IterationBudget) -> Self {
+        self.iterations = budget;
+        self
+    }
+
+    /// Average number of customers removed per iteration, `c̄` (default 10).
+    pub fn with_avg_removed(mut self, customers: f64) -> Self {
+        self.avg_removed = customers.max(1.0);
+        self
+    }
+
+    /// Longest string removed from one tour, `L_max` (default 10).
+    pub fn with_max_string_len(mut self, customers: f64) -> Self {
+        self.max_string_len = customers.max(1.0);
+        self
+    }
+
+    /// Probability of the split-string removal instead of the plain string (default 0.5).
+    pub fn with_split_rate(mut self, rate: f64) -> Self {
+        self.split_rate = rate.clamp(0.0, 1.0);
+        self
+    }
+
+    /// Split depth `β` (default 0.01): a split string keeps `m` customers in its middle, `m`
+    /// starting at 1 and growing by one with probability `1 − β` each time, up to `|t| − l`.
+    pub fn with_split_depth(mut self, beta: f64) -> Self {
+        self.split_depth = beta.clamp(0.0, 1.0);
+        self
+    }
+
+    /// Probability of skipping each insertion position (default 0.01).
+    pub fn with_blink_rate(mut self, rate: f64) -> Self {
+        self.blink_rate = rate.clamp(0.0, 0.999);
+        self
+    }
+
+    /// Annealing temperatures at the first and last iteration, as multiples of the start
+    /// solution's mean edge length (defaults 0.1 and 0.005). Zero gives a descent.
+    pub fn with_temperatures(mut self, start: f64, end: f64) -> Self {
+        self.start_temperature = start.max(0.0);
+        self.end_temperature = end.max(0.0);
+        self
+    }
+
+    /// Also start from a savings solution of the sub-instance, keeping the better start
+    /// (default off: the warm start is usually the better one).
+    pub fn with_savings_start(mut self, on: bool) -> Self {
+        self.savings_start = on;
+        self
+    }
+
+    /// Runs the local search on the starts and on the final solution (default on).
+    pub fn with_local_search(mut self, on: bool) -> Self {
+        self.local_search = on;
+        self
+    }
+
+    /// Nearest neighbours per customer scanned by the local search (default 20).
+    pub fn with_neighbours(mut self, k: usize) -> Self {
+        self.neighbours = k.max(1);
+        self
+    }
+
+    /// The iteration budget in use.
+    pub fn iterations(&self) -> IterationBudget {
+        self.iterations
+    }
+
+    /// Solves `instance`, warm-started from `start` when it is a feasible solution of it, and
+    /// returns a feasible solution no worse than `start`. Stops early at `deadline`.
+    pub fn solve(
+        &self,
+        instance: &Instance,
+        start: Option<&Solution>,
+        deadline: Option<Instant>,
+        rng: &mut SolverRng,
+    ) -> Solution {
+        let start = start.filter(|s| s.validate(instance).is_ok());
+        let passed = |t: Option<Instant>| t.is_some_and(|t| Instant::now() >= t);
+        if let Some(s) = start
+            && passed(deadline)
+        {
+            return s.clone();
+        }
+        let m = DistanceMatrix::new(instance);
+        let n = m.num_customers();
+        let nb = m.nearest_customers(RUIN_NEIGHBOURS.max(self.neighbours));
+        let mut order: Vec<u32> = (1..=n as u32).collect();
+        order.shuffle(rng);
+        let mut ls = LocalSearch::new(&m, &nb, self.neighbours);
+        let mut polish = |plan: &mut Plan| {
+            if self.local_search {
+                ls.run(plan, &order);
+            }
+        };
+
+        let start_plan = start.map(|s| Plan::from_routes(&m, s.routes()));
+        let mut starts = Vec::with_capacity(2);
+        if let Some(p) = &start_plan {
+            starts.push(p.clone());
+        }
+        if self.savings_start || start_plan.is_none() {
+            starts.push(Plan::from_routes(&m, &savings_routes(&m)));
+        }
+        for p in &mut starts {
+            polish(p);
+        }
+        let mut cur = starts
+            .into_iter()
+            .min_by(|a, b| a.cost.total_cmp(&b.cost))
+            .expect("at least one start");
+
+        let iterations = self.iterations.for_customers(n);
+        let mut best = cur.clone();
+        if n >= 2 && iterations > 0 {
+            let eps = 1e-9 * m.max_dist().max(1.0);
+            let mean_edge = cur.cost / (n + cur.num_used_routes()) as f64;
+            let mut temp = self.start_temperature * mean_edge;
+            let end = self.end_temperature * mean_edge;
+            let cool = if temp > 0.0 && end > 0.0 {
+                (end / temp).powf(1.0 / iterations as f64)
+            } else {
+                1.0
+            };
+            let mut cand = cur.clone();
+            let mut removed = Vec::with_capacity(4 * self.avg_removed as usize + 8);
+            for it in 0..iterations {
+                if it % CLOCK_EVERY == 0 && passed(deadline) {
+                    break;
+                }
+                cand.clone_from(&cur);
+                removed.clear();
+                self.ruin(&m, &nb, &mut cand, &mut removed, rng);
+                self.sort_removed(&m, &mut removed, rng);
+                let mut blinker = Blinker::new(self.blink_rate, rng);
+                for &c in &removed {
+                    cand.insert_cheapest(&m, c, &mut blinker, rng);
+                }
+                let accept = if temp > 0.0 {
+                    let u = 1.0 - rng.random::<f64>();
+                    cand.cost < cur.cost - temp * u.ln()
+                } else {
+                    cand.cost < cur.cost - eps
+                };
+                if accept {
+                    std::mem::swap(&mut cur, &mut cand);
+                    if cur.cost < best.cost - eps {
+                        best.clone_from(&cur);
+                    }
+                }
+                temp *= cool;
+            }
+            polish(&mut best);
+        }
+        best.recompute_cost(&m);
+        match start_plan {
+            Some(mut s) => {
+                s.recompute_cost(&m);
+                if best.cost < s.cost {
+                    best.to_solution()
+                } else {
+                    start.expect("a start plan comes from a start").clone()
+                }
+            }
+            None => best.to_solution(),
+        }
+    }
+
+    /// SISR ruin: removes strings from up to `k_s` tours adjacent to a random seed customer.
+    fn ruin(
+        &self,
+        m: &DistanceMatrix,
+        nb: &[Vec<u32>],
+        plan: &mut Plan,
+        removed: &mut Vec<u32>,
+        rng: &mut SolverRng,
+    ) {
+        let n = m.num_customers();
+        let used = plan.num_used_routes().max(1);
+        let avg_card = n as f64 / used as f64;
+        let ls_max = self.max_string_len.min(avg_card);
+        let ks_max = 4.0 * self.avg_removed / (1.0 + ls_max) - 1.0;
+        let ks = (rng.random::<f64>() * ks_max.max(0.0) + 1.0)
+            .floor()
+            .max(1.0) as usize;
+        let seed = rng.random_range(1..=n as u32);
+        let mut ruined: Vec<usize> = Vec::with_capacity(ks);
+        for &c in std::iter::once(&seed).chain(&nb[seed as usize - 1]) {
+            if ruined.len() >= ks {
+                break;
+            }
+            let r = plan.route_of[c as usize];
+            if r == UNROUTED || ruined.contains(&(r as usize)) {
+                continue;
+            }
+            let r = r as usize;
+            let route = &plan.routes[r];
+            let len = route.len();
+            let pos = route.iter().position(|&x| x == c).expect("c is on route r");
+            let lt_max = (len as f64).min(ls_max);
+            let lt = ((rng.random::<f64>() * lt_max + 1.0).floor() as usize).clamp(1, len);
+            if lt < len && rng.random::<f64>() < self.split_rate {
+                let mut keep = 1;
+                while lt + keep < len && rng.random::<f64>() >= self.split_depth {
+                    keep += 1;
+                }
+                let window = lt + keep;
+                let first =
+                    rng.random_range(pos.saturating_sub(window - 1)..=pos.min(len - window));
+                let kept = first + rng.random_range(0..=lt);
+                plan.remove_positions(m, r, first..first + window, kept..kept + keep, removed);
+            } else {
+                let first = rng.random_range(pos.saturating_sub(lt - 1)..=pos.min(len - lt));
+                plan.remove_positions(m, r, first..first + lt, 0..0, removed);
+            }
+            ruined.push(r);
+        }
+    }
+
+    /// SISR's insertion order: random, largest demand, farthest or closest to the depot
+    /// first, drawn with weights 4 / 4 / 2 / 1 (ties in random order).
+    fn sort_removed(&self, m: &DistanceMatrix, removed: &mut [u32], rng: &mut SolverRng) {
+        removed.shuffle(rng);
+        match rng.random_range(0..11u32) {
+            0..4 => {}
+            4..8 => removed.sort_by_key(|&c| std::cmp::Reverse(m.demand(c))),
+            8..10 => removed.sort_by(|&a, &b| m.get(0, b).total_cmp(&m.get(0, a))),
+            _ => removed.sort_by(|&a, &b| m.get(0, a).total_cmp(&m.get(0, b))),
+        }
+    }
+}
+
+impl Recreate for SisrRecreate {
+    fn name(&self) -> &str {
+        "sisr"
+    }
+
+    fn recreate(
+        &mut self,
+        batch: &[SubProblem],
+        deadline: Option<Instant>,
+        rng: &mut SolverRng,
+    ) -> Result<Vec<Solution>, StrategyError> {
+        let this = &*self;
+        Ok(solve_batch(batch, rng, |sub, rng| {
+            this.solve(sub.instance(), Some(sub.current()), deadline, rng)
+        }))
+    }
+}

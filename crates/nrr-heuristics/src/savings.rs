@@ -1,0 +1,287 @@
+//! Clarke-Wright parallel savings, restricted to nearest-neighbour pairs.
+
+use nrr_core::{
+    DEPOT, InitialSolution, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
+};
+use rayon::slice::ParallelSliceMut;
+
+/// Clarke-Wright parallel savings initial solution (Clarke & Wright 1964), the paper's
+/// initialisation.
+///
+/// Every customer starts in its own route. For each pair `(i, j)` where `j` is among the `k`
+/// nearest neighbours of `i` (or the reverse), the saving
+/// `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j)` is computed; pairs with `s > 0` are processed in
+/// decreasing order of saving (ties: smaller `i`, then smaller `j`, so runs are deterministic).
+/// A pair merges the two routes of `i` and `j` when both are route ends, the routes differ and
+/// their joint load fits the capacity. Customers never merged stay in single-customer routes.
+///
+/// Restricting to `k` neighbours keeps the pair list at `n · k` entries, so 30,000 customers
+/// take well under a second instead of the `O(n²)` classic version; each merge is `O(α(n))`
+/// (routes are undirected paths joined at their ends, route identity by union-find).
+/// Works on matrix-only instances (the neighbour lists then come from the matrix).
+///
+/// The result is deterministic: `initial` ignores the random number generator.
+///
+/// ```
+/// use nalgebra::Point2;
+/// use nrr_core::{InitialSolution, Instance, Metric, Problem, SolverRng};
+/// use nrr_heuristics::Savings;
+/// use rand::SeedableRng;
+///
+/// let coords = (0..=6).map(|i| Point2::new((i % 3) as f64, (i / 3) as f64)).collect();
+/// let inst = Instance::new("s", coords, vec![0, 1, 1, 1, 1, 1, 1], 3, Metric::Euclidean)?;
+/// let problem = Problem::new(inst);
+/// let sol = Savings::default().initial(&problem, &mut SolverRng::seed_from_u64(0))?;
+/// sol.validate(problem.instance())?;
+/// assert_eq!(sol.num_routes(), 2);
+/// # Ok::<(), Box<dyn std::error::Error + Send + Sync>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Savings {
+    neighbours: Option<usize>,
+    lambda: f64,
+}
+
+impl Default for Savings {
+    /// All neighbours of the problem's lists (40 by default) and `λ = 1` (classic savings).
+    fn default() -> Self {
+        Self {
+            neighbours: None,
+            lambda: 1.0,
+        }
+    }
+}
+
+impl Savings {
+    /// Uses only the `k` nearest neighbours of each customer for candidate pairs (capped at the
+    /// problem's neighbour-list length; default: the whole lists).
+    pub fn with_neighbours(mut self, k: usize) -> Self {
+        self.neighbours = Some(k);
+        self
+    }
+
+    /// The route-shape parameter `λ` of `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j)`
+    /// (default 1; larger values favour merging close customers, giving more circular routes).
+    pub fn with_lambda(mut self, lambda: f64) -> Self {
+        self.lambda = lambda;
+        self
+    }
+
+    /// The routes of the savings solution of `problem`.
+    pub fn routes(&self, problem: &Problem) -> Vec<Route> {
+        let pairs = self.sorted_pairs(problem);
+        merge_routes(problem, &pairs)
+    }
+
+    /// Candidate pairs `(i, j)` with `i < j` and a positive saving, best first.
+    fn sorted_pairs(&self, problem: &Problem) -> Vec<(f64, NodeId, NodeId)> {
+        let inst = problem.instance();
+        if inst.num_customers() < 2 {
+            // Nothing to pair (and nrr-core's lists for n = 1 have no entry for customer 1).
+            return Vec::new();
+        }
+        let lists = problem.neighbours();
+        let k = self.neighbours.unwrap_or(lists.k()).min(lists.k());
+        let mut pairs: Vec<(f64, NodeId, NodeId)> = Vec::with_capacity(inst.num_customers() * k);
+        for i in inst.customers() {
+            let di = inst.dist(DEPOT, i);
+            for &j in &lists.of(i)[..k] {
+                if j == i || j == DEPOT {
+                    continue;
+                }
+                let (a, b) = if i < j { (i, j) } else { (j, i) };
+                let s = di + inst.dist(DEPOT, j) - self.lambda * inst.dist(i, j);
+                if s > 0.0 {
+                    pairs.push((s, a, b));
+                }
+            }
+        }
+        let order = |x: &(f64, NodeId, NodeId), y: &(f64, NodeId, NodeId)| {
+            y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2))
+        };
+        // Equal elements are identical, so the unstable (parallel) sort is deterministic.
+        if pairs.len() > 1 << 16 {
+            pairs.par_sort_unstable_by(order);
+        } else {
+            pairs.sort_unstable_by(order);
+        }
+        pairs.dedup_by(|x, y| x.1 == y.1 && x.2 == y.2);
+        pairs
+    }
+}
+
+/// Union-find over customers with the load of each set at its root.
+struct Routes {
+    parent: Vec<NodeId>,
+    load: Vec<u64>,
+    /// The two path neighbours of each customer (`DEPOT` = free end slot).
+    adj: Vec<[NodeId; 2]>,
+}
+
+impl Routes {
+    fn find(&mut self, mut x: NodeId) -> NodeId {
+        while self.parent[x as usize] != x {
+            let grand = self.parent[self.parent[x as usize] as usize];
+            self.parent[x as usize] = grand;
+            x = grand;
+        }
+        x
+    }
+
+    fn is_end(&self, c: NodeId) -> bool {
+        self.adj[c as usize][1] == DEPOT
+    }
+
+    fn link(&mut self, a: NodeId, b: NodeId) {
+        for (x, y) in [(a, b), (b, a)] {
+            let slots = &mut self.adj[x as usize];
+            if slots[0] == DEPOT {
+                slots[0] = y;
+            } else {
+                slots[1] = y;
+            }
+        }
+    }
+}
+
+/// Runs the parallel merge over the sorted pairs and extracts the routes.
+fn merge_routes(problem: &Problem, pairs: &[(f64, NodeId, NodeId)]) -> Vec<Route> {
+    let inst = problem.instance();
+    let n = inst.num_customers();
+    let capacity = inst.capacity() as u64;
+    let mut routes = Routes {
+        parent: (0..=n as NodeId).collect(),
+        load: inst.demands().iter().map(|&d| d as u64).collect(),
+        adj: vec![[DEPOT; 2]; n + 1],
+    };
+    for &(_, i, j) in pairs {
+        if !routes.is_end(i) || !routes.is_end(j) {
+            continue;
+        }
+        let (ri, rj) = (routes.find(i), routes.find(j));
+        if ri == rj || routes.load[ri as usize] + routes.load[rj as usize] > capacity {
+            continue;
+        }
+        routes.link(i, j);
+        let total = routes.load[ri as usize] + routes.load[rj as usize];
+        routes.parent[rj as usize] = ri;
+        routes.load[ri as usize] = total;
+    }
+    extract_paths(&routes.adj, n)
+}
+
+/// Walks every path of the customer adjacency (each a route) from one of its ends.
+fn extract_paths(adj: &[[NodeId; 2]], n: usize) -> Vec<Route> {
+    let mut seen = vec![false; n + 1];
+    let mut out = Vec::new();
+    for start in 1..=n as NodeId {
+        if seen[start as usize] || adj[start as usize][1] != DEPOT {
+            continue; // visited, or an interior node
+        }
+        let mut route = Vec::new();
+        let (mut prev, mut cur) = (DEPOT, start);
+        loop {
+            seen[cur as usize] = true;
+            route.push(cur);
+            let [a, b] = adj[cur as usize];
+            let next = if a != prev { a } else { b };
+            if next == DEPOT || seen[next as usize] {
+                break;
+            }
+            prev = cur;
+            cur = next;
+        }
+        out.push(route);
+    }
+    out
+}
+
+impl InitialSolution for Savings {
+    fn name(&self) -> &str {
+        "savings"
+    }
+
+    fn initial(
+        &mut self,
+        problem: &Problem,
+        _rng: &mut SolverRng,
+    ) -> Result<Solution, StrategyError> {
+        Ok(Solution::new(self.routes(problem)))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::{ExplicitMatrix, Instance, Metric};
+
+    #[test]
+    fn two_customers_on_a_line_are_merged() {
+        let coords = vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(10.0, 0.0),
+            Point2::new(11.0, 0.0),
+        ];
+        let inst = Instance::new("l", coords, vec![0, 1, 1], 2, Metric::Euclidean).unwrap();
+        let routes = Savings::default().routes(&Problem::new(inst));
+        assert_eq!(routes.len(), 1);
+        assert_eq!(routes[0].len(), 2);
+    }
+
+    #[test]
+    fn capacity_blocks_merges() {
+        let coords = (0..=4).map(|i| Point2::new(i as f64, 1.0)).collect();
+        let inst = Instance::new("c", coords, vec![0, 2, 2, 2, 2], 4, Metric::Euclidean).unwrap();
+        let problem = Problem::new(inst);
+        let sol = Solution::new(Savings::default().routes(&problem));
+        sol.validate(problem.instance()).unwrap();
+        assert_eq!(sol.num_routes(), 2);
+    }
+
+    #[test]
+    fn interior_customers_are_not_merged() {
+        // A chain 1-2-3 forms first; 2 then is interior and cannot take 4.
+        let coords = vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(9.0, 0.0),
+            Point2::new(10.0, 0.0),
+            Point2::new(11.0, 0.0),
+            Point2::new(10.0, 0.5),
+        ];
+        let inst = Instance::new("i", coords, vec![0, 1, 1, 1, 1], 10, Metric::Euclidean).unwrap();
+        let problem = Problem::new(inst);
+        let sol = Solution::new(Savings::default().routes(&problem));
+        sol.validate(problem.instance()).unwrap();
+        assert_eq!(sol.num_routes(), 1);
+        for r in sol.routes() {
+            for w in r.windows(2) {
+                assert!(problem.instance().dist(w[0], w[1]) < 2.0);
+            }
+        }
+    }
+
+    #[test]
+    fn matrix_only_instances_work() {
+        // 0: depot; 1 and 2 close together, 3 far on the other side.
+        let m = ExplicitMatrix::from_lower_row(
+            4,
+            vec![10.0, 10.0, 1.0, 10.0, 20.0, 20.0], // d10 d20 d21 d30 d31 d32
+        )
+        .unwrap();
+        let inst = Instance::from_matrix("m", m, vec![0, 1, 1, 1], 5).unwrap();
+        let problem = Problem::new(inst);
+        let sol = Solution::new(Savings::default().routes(&problem));
+        sol.validate(problem.instance()).unwrap();
+        assert_eq!(sol.num_routes(), 2);
+        assert_eq!(sol.cost(problem.instance()), 21.0 + 20.0);
+    }
+
+    #[test]
+    fn single_customer() {
+        let coords = vec![Point2::new(0.0, 0.0), Point2::new(3.0, 4.0)];
+        let inst = Instance::new("one", coords, vec![0, 1], 1, Metric::Euclidean).unwrap();
+        let routes = Savings::default().routes(&Problem::new(inst));
+        assert_eq!(routes, vec![vec![1]]);
+    }
+}

@@ -1,0 +1,386 @@
+//! Model-free SG scorers: uniform random (the RR baseline) and a cheap heuristic potential.
+
+use nrr_core::{DEPOT, Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
+use rand::Rng;
+use std::collections::HashMap;
+
+/// Uniform random scores in `[0, 1)`: the paper's RR baseline (`scoring_method = "rnd"`).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct RandomScorer;
+
+impl Scorer for RandomScorer {
+    fn name(&self) -> &str {
+        "random"
+    }
+
+    fn score(
+        &mut self,
+        _: &Problem,
+        _: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        _: ScoreContext,
+        rng: &mut SolverRng,
+    ) -> Vec<f64> {
+        subgraphs.iter().map(|_| rng.random::<f64>()).collect()
+    }
+}
+
+/// What the potential scorer remembers about a tour (by [`nrr_core::Tour::key`]).
+#[derive(Debug, Clone, Copy)]
+struct TourMemo {
+    /// `2 · mean_c d(0, c)` over the tour's customers.
+    radial: f64,
+    /// Iteration the tour first appeared, `None` for tours of a start or restart solution.
+    first_seen: Option<u64>,
+    last_seen: u64,
+}
+
+/// What the potential scorer remembers about an SG (by [`SubGraph::key`]).
+#[derive(Debug, Clone, Copy)]
+struct SgMemo {
+    count: f64,
+    last_seen: u64,
+}
+
+/// A model-free estimate of each SG's improvement potential, from four cheap signals.
+///
+/// For an SG `g` with tours `t` (cost `c_t`, load `L_t`, customers `n_t`):
+///
+/// ```text
+/// score(g) = w_geo   · z(ρ_g)                      geometric inefficiency
+///          + w_mix   · 4 · p_g · (1 − p_g)         mix of fresh and settled tours
+///          − w_stale · min(1, s_g / 4)             staleness
+///          + w_slack · [⌈Σ L_t / Q⌉ < |g|]         a vehicle could be saved
+///          + w_noise · U[0, 1)                     random tie-breaking
+/// ```
+///
+/// - `ρ_g = Σ c_t / Σ r_t` with `r_t = 2 · mean_{i ∈ t} d(0, i)`, the cost of serving each
+///   customer by its own radial trip averaged over the tour: `ρ ≥ 1`, and large values mean
+///   a lot of lateral travel. `z` standardises `ρ` over the SGs of the call (mean 0, std 1).
+/// - `p_g` is the share of `g`'s customers in *fresh* tours, first seen less than
+///   `fresh_window` (default 5) iterations ago: an SG mixing just-recreated tours with old
+///   neighbours is where a recent change may now pay off; an SG made only of fresh tours was
+///   just optimised, one made only of old tours has not changed.
+/// - `s_g` counts the earlier calls in which this very SG (same key, hence unchanged tours)
+///   was offered, decayed by half every `half_life` (default 20) iterations.
+/// - The slack indicator is 1 when the SG's load fits in fewer vehicles than it has tours.
+///
+/// Default weights: `w_geo = 1`, `w_mix = 1`, `w_stale = 1`, `w_slack = 0.5`,
+/// `w_noise = 0.5`. Selectors standardise scores, so only their ratios matter.
+///
+/// Cost per call: one hash look-up per tour (`O(T)`, plus `O(len)` the first time a tour is
+/// seen, to compute `r_t`) and `O(|g|)` tours per SG; memories are pruned when they outgrow
+/// the current solution.
+#[derive(Debug, Clone)]
+pub struct PotentialScorer {
+    w_geo: f64,
+    w_mix: f64,
+    w_stale: f64,
+    w_slack: f64,
+    w_noise: f64,
+    fresh_window: u64,
+    half_life: f64,
+    tours: HashMap<u64, TourMemo>,
+    sgs: HashMap<u64, SgMemo>,
+}
+
+impl Default for PotentialScorer {
+    /// Weights 1, 1, 1, 0.5, 0.5; fresh window 5 iterations; staleness half-life 20.
+    fn default() -> Self {
+        Self {
+            w_geo: 1.0,
+            w_mix: 1.0,
+            w_stale: 1.0,
+            w_slack: 0.5,
+            w_noise: 0.5,
+            fresh_window: 5,
+            half_life: 20.0,
+            tours: HashMap::new(),
+            sgs: HashMap::new(),
+        }
+    }
+}
+
+impl PotentialScorer {
+    /// Weight of the geometric-inefficiency term (default 1).
+    pub fn with_geometry_weight(mut self, w: f64) -> Self {
+        self.w_geo = w;
+        self
+    }
+
+    /// Weight of the fresh/settled mix term (default 1).
+    pub fn with_mix_weight(mut self, w: f64) -> Self {
+        self.w_mix = w;
+        self
+    }
+
+    /// Weight of the staleness penalty (default 1).
+    pub fn with_staleness_weight(mut self, w: f64) -> Self {
+        self.w_stale = w;
+        self
+    }
+
+    /// Weight of the spare-vehicle indicator (default 0.5).
+    pub fn with_slack_weight(mut self, w: f64) -> Self {
+        self.w_slack = w;
+        self
+    }
+
+    /// Amplitude of the uniform random noise (default 0.5).
+    pub fn with_noise(mut self, w: f64) -> Self {
+        self.w_noise = w;
+        self
+    }
+
+    /// Iterations during which a new tour counts as fresh (default 5).
+    pub fn with_fresh_window(mut self, iterations: u64) -> Self {
+        self.fresh_window = iterations;
+        self
+    }
+
+    /// Half-life of the staleness count, in iterations (default 20).
+    pub fn with_half_life(mut self, iterations: f64) -> Self {
+        self.half_life = iterations.max(1e-9);
+        self
+    }
+
+    /// Records the current tours; returns `(radial, fresh)` per tour id.
+    fn observe_tours(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        iteration: u64,
+    ) -> Vec<(f64, bool)> {
+        let inst = problem.instance();
+        let mut new = Vec::new();
+        let mut info = Vec::with_capacity(state.tours().len());
+        for (t, tour) in state.tours().iter().enumerate() {
+            let memo = self.tours.entry(tour.key()).or_insert_with(|| {
+                new.push(t);
+                let sum: f64 = tour.customers().iter().map(|&c| inst.dist(DEPOT, c)).sum();
+                TourMemo {
+                    radial: 2.0 * sum / tour.len().max(1) as f64,
+                    first_seen: Some(iteration),
+                    last_seen: iteration,
+                }
+            });
+            memo.last_seen = iteration;
+            let fresh = memo
+                .first_seen
+                .is_some_and(|f| iteration < f + self.fresh_window);
+            info.push((memo.radial, fresh));
+        }
+        // Mostly new tours: a start or restart solution, not a local change.
+        if 2 * new.len() > state.tours().len() {
+            for t in new {
+                if let Some(m) = self.tours.get_mut(&state.tour(t).key()) {
+                    m.first_seen = None;
+                }
+                info[t].1 = false;
+            }
+        }
+        if self.tours.len() > 4 * state.tours().len() + 1024 {
+            let keep = 4 * self.fresh_window.max(10);
+            self.tours.retain(|_, m| m.last_seen + keep >= iteration);
+        }
+        info
+    }
+}
+
+impl Scorer for PotentialScorer {
+    fn name(&self) -> &str {
+        "potential"
+    }
+
+    fn score(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        context: ScoreContext,
+        rng: &mut SolverRng,
+    ) -> Vec<f64> {
+        let iteration = context.iteration;
+        let info = self.observe_tours(problem, state, iteration);
+        let capacity = problem.instance().capacity() as u64;
+        struct Raw {
+            rho: f64,
+            mix: f64,
+            stale: f64,
+            slack: f64,
+        }
+        let raw: Vec<Raw> = subgraphs
+            .iter()
+            .map(|g| {
+                let (mut cost, mut radial, mut fresh, mut load) = (0.0, 0.0, 0usize, 0u64);
+                for &t in g.tours() {
+                    let tour = state.tour(t);
+                    cost += tour.cost();
+                    radial += info[t].0;
+                    load += tour.load();
+                    if info[t].1 {
+                        fresh += tour.len();
+                    }
+                }
+                let rho = if radial > 0.0 { cost / radial } else { 1.0 };
+                let p = fresh as f64 / g.num_customers().max(1) as f64;
+                let memo = self.sgs.entry(g.key()).or_insert(SgMemo {
+                    count: 0.0,
+                    last_seen: iteration,
+                });
+                let age = iteration.saturating_sub(memo.last_seen) as f64;
+                let earlier = memo.count * (-age / self.half_life).exp2();
+                memo.count = earlier + 1.0;
+                memo.last_seen = iteration;
+                let vehicles = load.div_ceil(capacity) as usize;
+                Raw {
+                    rho,
+                    mix: 4.0 * p * (1.0 - p),
+                    stale: (earlier / 4.0).min(1.0),
+                    slack: f64::from(u8::from(vehicles < g.tours().len())),
+                }
+            })
+            .collect();
+        if self.sgs.len() > 4 * subgraphs.len() + 1024 {
+            let keep = (8.0 * self.half_life) as u64;
+            self.sgs.retain(|_, m| m.last_seen + keep >= iteration);
+        }
+        let n = raw.len().max(1) as f64;
+        let mean = raw.iter().map(|r| r.rho).sum::<f64>() / n;
+        let std = (raw.iter().map(|r| (r.rho - mean).powi(2)).sum::<f64>() / n).sqrt();
+        raw.iter()
+            .map(|r| {
+                let z = if std > 1e-12 {
+                    (r.rho - mean) / std
+                } else {
+                    0.0
+                };
+                self.w_geo * z + self.w_mix * r.mix - self.w_stale * r.stale
+                    + self.w_slack * r.slack
+                    + self.w_noise * rng.random::<f64>()
+            })
+            .collect()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::{Instance, Metric, Solution};
+    use rand::SeedableRng;
+
+    fn setup(capacity: u32) -> (Problem, WorkingSolution) {
+        // Four customers around (10, 0), two tidy tours and two criss-crossing ones.
+        let coords = vec![
+            Point2::new(0.0, 0.0),
+            Point2::new(10.0, 1.0),
+            Point2::new(11.0, 1.0),
+            Point2::new(10.0, -1.0),
+            Point2::new(11.0, -1.0),
+            Point2::new(-10.0, 1.0),
+            Point2::new(-11.0, -1.0),
+            Point2::new(-10.0, -1.0),
+            Point2::new(-11.0, 1.0),
+        ];
+        let inst = Instance::new(
+            "p",
+            coords,
+            vec![0, 1, 1, 1, 1, 1, 1, 1, 1],
+            capacity,
+            Metric::Euclidean,
+        )
+        .unwrap();
+        let sol = Solution::new(vec![vec![1, 2], vec![3, 4], vec![5, 6], vec![7, 8]]);
+        let state = WorkingSolution::from_solution(&inst, &sol);
+        (Problem::new(inst), state)
+    }
+
+    fn ctx(iteration: u64) -> ScoreContext {
+        ScoreContext {
+            iteration,
+            progress: 0.0,
+        }
+    }
+
+    #[test]
+    fn random_scores_are_uniform() {
+        let (problem, state) = setup(2);
+        let sgs = vec![SubGraph::new(&state, vec![0, 1]); 1000];
+        let mut rng = SolverRng::seed_from_u64(0);
+        let s = RandomScorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
+        assert_eq!(s.len(), 1000);
+        assert!(s.iter().all(|&x| (0.0..1.0).contains(&x)));
+        let mean = s.iter().sum::<f64>() / 1000.0;
+        assert!((mean - 0.5).abs() < 0.05);
+    }
+
+    #[test]
+    fn crossing_tours_score_higher_and_staleness_lowers_scores() {
+        let (problem, state) = setup(2);
+        let sgs = vec![
+            SubGraph::new(&state, vec![0, 1]),
+            SubGraph::new(&state, vec![2, 3]),
+        ];
+        let mut scorer = PotentialScorer::default().with_noise(0.0);
+        let mut rng = SolverRng::seed_from_u64(0);
+        let first = scorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
+        assert!(first[1] > first[0], "{first:?}");
+        let mut last = first.clone();
+        for it in 1..6 {
+            let s = scorer.score(&problem, &state, &sgs, ctx(it), &mut rng);
+            assert!(s[0] <= last[0] && s[1] <= last[1]);
+            last = s;
+        }
+        assert!(last[1] < first[1]);
+    }
+
+    #[test]
+    fn fresh_tours_next_to_old_ones_score_higher() {
+        let (problem, mut state) = setup(2);
+        let mut scorer = PotentialScorer::default()
+            .with_noise(0.0)
+            .with_geometry_weight(0.0)
+            .with_staleness_weight(0.0)
+            .with_slack_weight(0.0);
+        let mut rng = SolverRng::seed_from_u64(0);
+        let all = vec![SubGraph::new(&state, vec![0, 1, 2, 3])];
+        assert_eq!(
+            scorer.score(&problem, &state, &all, ctx(0), &mut rng),
+            vec![0.0]
+        );
+        // Recreate tours {1, 2} and {3, 4} as {1, 3} and {2, 4}.
+        state.replace(problem.instance(), &[0, 1], vec![vec![1, 3], vec![2, 4]]);
+        let find = |c: u32| {
+            (0..4)
+                .find(|&t| state.tour(t).customers().contains(&c))
+                .unwrap()
+        };
+        let sgs = vec![
+            SubGraph::new(&state, vec![find(1), find(5)]), // fresh + old
+            SubGraph::new(&state, vec![find(1), find(2)]), // fresh + fresh
+            SubGraph::new(&state, vec![find(5), find(7)]), // old + old
+        ];
+        let s = scorer.score(&problem, &state, &sgs, ctx(1), &mut rng);
+        assert_eq!(s, vec![1.0, 0.0, 0.0]);
+        // After the fresh window, nothing is fresh any more.
+        let s = scorer.score(&problem, &state, &sgs, ctx(10), &mut rng);
+        assert_eq!(s, vec![0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn slack_indicator() {
+        let mut rng = SolverRng::seed_from_u64(0);
+        for (capacity, expected) in [(2, 0.0), (4, 0.5)] {
+            let (problem, state) = setup(capacity);
+            let sgs = vec![SubGraph::new(&state, vec![0, 1])];
+            let mut scorer = PotentialScorer::default()
+                .with_noise(0.0)
+                .with_geometry_weight(0.0)
+                .with_staleness_weight(0.0)
+                .with_mix_weight(0.0);
+            let s = scorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
+            assert_eq!(s, vec![expected]);
+        }
+    }
+}

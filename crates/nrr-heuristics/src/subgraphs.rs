@@ -1,0 +1,530 @@
+//! Sub-graph (SG) builders: sweep, tour_knn and add_nn, all working on tour summaries.
+//!
+//! A call costs `O(T log T)` for `T` tours (angles or a kd-tree over tour centres), never
+//! `O(n)` in the number of customers. With one tour, every builder returns one SG holding it;
+//! with no tour, none.
+
+use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nrr_core::{Problem, SolverRng, SubGraph, SubGraphBuilder, TourId, WorkingSolution};
+use rand::Rng;
+use std::collections::HashSet;
+use std::num::NonZero;
+
+/// Default SG size target in customers (the paper's `N_train = 100`).
+pub const DEFAULT_TARGET: usize = 100;
+
+/// Up to this many tours, nearest tours are found by a full scan instead of a kd-tree.
+const BRUTE_FORCE_TOURS: usize = 128;
+
+/// Sweep SG construction: tours sorted by the polar angle of their centre around the depot
+/// are grouped consecutively (the paper's final NRR uses it with disjoint selection).
+///
+/// Walking along the angular order, the open SG is closed before the next tour is added once
+/// it holds at least 2 tours and either its size exceeds `(1 − tol) · n_target` or the next
+/// tour would push it past `(1 + tol) · n_target` (`tol = 0.15`, `n_target = 100`, as in the
+/// reference). An SG with a single tour therefore always takes the next tour, even if that
+/// overshoots the upper bound.
+///
+/// - **Disjoint** (default): one forward sweep from a random start tour partitions all tours
+///   into pairwise disjoint SGs. A leftover of a single tour at the end of the sweep is merged
+///   into the smaller of its two angular neighbours (the last or the first SG), a leftover of
+///   at least 2 tours is kept as its own (possibly small) SG.
+/// - **Non-disjoint**: the same sweep from `starts` (default 8) start tours spread evenly
+///   around the circle (random offset), each in both directions; duplicate SGs (same
+///   [`SubGraph::key`]) are removed.
+///
+/// Matrix-only instances have no angles: tours are then swept in their id order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SweepSubGraphs {
+    target: usize,
+    tolerance: f64,
+    disjoint: bool,
+    starts: usize,
+}
+
+impl Default for SweepSubGraphs {
+    /// `n_target = 100`, tolerance 0.15, disjoint, 8 starts when not disjoint.
+    fn default() -> Self {
+        Self {
+            target: DEFAULT_TARGET,
+            tolerance: 0.15,
+            disjoint: true,
+            starts: 8,
+        }
+    }
+}
+
+impl SweepSubGraphs {
+    /// Target SG size in customers (default 100).
+    pub fn with_target(mut self, target: usize) -> Self {
+        self.target = target.max(1);
+        self
+    }
+
+    /// Relative size tolerance around the target (default 0.15).
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance.clamp(0.0, 1.0);
+        self
+    }
+
+    /// One partitioning sweep (`true`, default) or several overlapping ones (`false`).
+    pub fn with_disjoint(mut self, disjoint: bool) -> Self {
+        self.disjoint = disjoint;
+        self
+    }
+
+    /// Number of start tours in non-disjoint mode (default 8; each swept both ways).
+    pub fn with_starts(mut self, starts: usize) -> Self {
+        self.starts = starts.max(1);
+        self
+    }
+
+    /// Groups the tour sequence `seq` into SGs (tour-id lists) by the closing rule.
+    fn group(&self, seq: impl Iterator<Item = TourId>, sizes: &[usize]) -> Vec<Vec<TourId>> {
+        let target = self.target as f64;
+        let (lo, hi) = (
+            target * (1.0 - self.tolerance),
+            target * (1.0 + self.tolerance),
+        );
+        let mut groups: Vec<Vec<TourId>> = Vec::new();
+        let mut current: Vec<TourId> = Vec::new();
+        let mut size = 0usize;
+        for t in seq {
+            let s = size as f64;
+            if current.len() >= 2 && (s > lo || s + sizes[t] as f64 > hi) {
+                groups.push(std::mem::take(&mut current));
+                size = 0;
+            }
+            current.push(t);
+            size += sizes[t];
+        }
+        if current.len() >= 2 || groups.is_empty() {
+            if !current.is_empty() {
+                groups.push(current);
+            }
+        } else if let Some(&t) = current.first() {
+            let weight = |g: &Vec<TourId>| g.iter().map(|&t| sizes[t]).sum::<usize>();
+            let last = groups.len() - 1;
+            let into = if weight(&groups[0]) < weight(&groups[last]) {
+                0
+            } else {
+                last
+            };
+            groups[into].push(t);
+        }
+        groups
+    }
+}
+
+/// Tour ids sorted by the polar angle of their centre around the depot (ties by id).
+fn angular_tour_order(problem: &Problem, state: &WorkingSolution) -> Vec<TourId> {
+    let inst = problem.instance();
+    if !inst.has_coordinates() {
+        return (0..state.tours().len()).collect();
+    }
+    let depot = inst.depot();
+    let mut keyed: Vec<(f64, TourId)> = state
+        .tours()
+        .iter()
+        .enumerate()
+        .map(|(t, tour)| {
+            let v = tour.centre() - depot;
+            (v.y.atan2(v.x), t)
+        })
+        .collect();
+    keyed.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+    keyed.into_iter().map(|(_, t)| t).collect()
+}
+
+/// Turns tour-id lists into SGs, dropping duplicates (same key) but keeping the first order.
+fn unique_subgraphs(state: &WorkingSolution, groups: Vec<Vec<TourId>>) -> Vec<SubGraph> {
+    let mut seen = HashSet::with_capacity(groups.len());
+    groups
+        .into_iter()
+        .map(|g| SubGraph::new(state, g))
+        .filter(|g| seen.insert(g.key()))
+        .collect()
+}
+
+impl SubGraphBuilder for SweepSubGraphs {
+    fn name(&self) -> &str {
+        "sweep"
+    }
+
+    fn build(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        rng: &mut SolverRng,
+    ) -> Vec<SubGraph> {
+        let tours = state.tours().len();
+        if tours == 0 {
+            return Vec::new();
+        }
+        let order = angular_tour_order(problem, state);
+        let sizes: Vec<usize> = state.tours().iter().map(|t| t.len()).collect();
+        let offset = rng.random_range(0..tours);
+        let forward = |s: usize| order[s..].iter().chain(&order[..s]).copied();
+        if self.disjoint {
+            return unique_subgraphs(state, self.group(forward(offset), &sizes));
+        }
+        let starts = self.starts.min(tours);
+        let mut groups = Vec::new();
+        for j in 0..starts {
+            let s = (offset + j * tours / starts) % tours;
+            groups.extend(self.group(forward(s), &sizes));
+            let backward = order[..=s].iter().rev().chain(order[s + 1..].iter().rev());
+            groups.extend(self.group(backward.copied(), &sizes));
+        }
+        unique_subgraphs(state, groups)
+    }
+}
+
+/// For each tour, up to `k` other tours, closest first (ties by id).
+///
+/// Tours are compared by the distance between their centres; on matrix-only instances (no
+/// centres) by the distance between their middle customers (`customers[len / 2]`).
+fn nearest_tours(problem: &Problem, state: &WorkingSolution, k: usize) -> Vec<Vec<TourId>> {
+    let tours = state.tours();
+    let t = tours.len();
+    let k = k.min(t.saturating_sub(1));
+    if k == 0 {
+        return vec![Vec::new(); t];
+    }
+    let inst = problem.instance();
+    let mut found: Vec<(f64, TourId)> = Vec::with_capacity(t);
+    if !inst.has_coordinates() || t <= BRUTE_FORCE_TOURS {
+        let dist = |a: TourId, b: TourId| {
+            if inst.has_coordinates() {
+                (tours[a].centre() - tours[b].centre()).norm_squared()
+            } else {
+                let mid = |x: TourId| tours[x].customers()[tours[x].len() / 2];
+                inst.dist(mid(a), mid(b))
+            }
+        };
+        return (0..t)
+            .map(|a| {
+                found.clear();
+                found.extend((0..t).filter(|&b| b != a).map(|b| (dist(a, b), b)));
+                let by =
+                    |x: &(f64, TourId), y: &(f64, TourId)| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1));
+                found.select_nth_unstable_by(k - 1, by);
+                found.truncate(k);
+                found.sort_unstable_by(by);
+                found.iter().map(|&(_, b)| b).collect()
+            })
+            .collect();
+    }
+    let points: Vec<[f64; 2]> = tours
+        .iter()
+        .map(|tour| [tour.centre().x, tour.centre().y])
+        .collect();
+    let tree: ImmutableKdTree<f64, 2> = ImmutableKdTree::new_from_slice(&points);
+    let want = NonZero::new(k + 1).expect("k + 1 > 0");
+    (0..t)
+        .map(|a| {
+            found.clear();
+            found.extend(
+                tree.nearest_n::<SquaredEuclidean>(&points[a], want)
+                    .into_iter()
+                    .map(|nn| (nn.distance, nn.item as TourId))
+                    .filter(|&(_, b)| b != a),
+            );
+            found.sort_unstable_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            found.iter().take(k).map(|&(_, b)| b).collect()
+        })
+        .collect()
+}
+
+/// Tour-kNN SG construction (the paper's RR baseline): each tour together with its `k = 8`
+/// nearest tours by centre distance; duplicate SGs (same [`SubGraph::key`]) removed.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct TourKnn {
+    k: usize,
+}
+
+impl Default for TourKnn {
+    /// `k = 8` neighbours per tour (reference).
+    fn default() -> Self {
+        Self { k: 8 }
+    }
+}
+
+impl TourKnn {
+    /// Number of neighbouring tours added to each tour (default 8).
+    pub fn with_k(mut self, k: usize) -> Self {
+        self.k = k;
+        self
+    }
+}
+
+impl SubGraphBuilder for TourKnn {
+    fn name(&self) -> &str {
+        "tour_knn"
+    }
+
+    fn build(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        _rng: &mut SolverRng,
+    ) -> Vec<SubGraph> {
+        let groups = nearest_tours(problem, state, self.k)
+            .into_iter()
+            .enumerate()
+            .map(|(t, mut near)| {
+                near.push(t);
+                near
+            })
+            .collect();
+        unique_subgraphs(state, groups)
+    }
+}
+
+/// How [`AddNn`] decides how many neighbouring tours to add.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum AddNnRule {
+    /// Add nearest tours one at a time while that brings the SG size closer to `n_target`
+    /// (i.e. while `size + next / 2 < n_target`), at least one when there is another tour.
+    Closest,
+    /// The reference's rule: always the `k = ⌈n_target / median tour size⌉ + 1` nearest
+    /// tours (its `k` counts the tour itself).
+    ReferenceK,
+}
+
+/// Add-NN SG construction: each tour plus its nearest tours (by centre distance) until the SG
+/// size is close to `n_target`; duplicate SGs (same [`SubGraph::key`]) removed.
+///
+/// With [`AddNnRule::Closest`] (default, the paper's description) the candidates are the
+/// `2 · ⌈n_target / median tour size⌉ + 2` nearest tours; an SG stops early when they run out.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AddNn {
+    target: usize,
+    rule: AddNnRule,
+}
+
+impl Default for AddNn {
+    /// `n_target = 100`, [`AddNnRule::Closest`].
+    fn default() -> Self {
+        Self {
+            target: DEFAULT_TARGET,
+            rule: AddNnRule::Closest,
+        }
+    }
+}
+
+impl AddNn {
+    /// Target SG size in customers (default 100).
+    pub fn with_target(mut self, target: usize) -> Self {
+        self.target = target.max(1);
+        self
+    }
+
+    /// How many tours are added (default [`AddNnRule::Closest`]).
+    pub fn with_rule(mut self, rule: AddNnRule) -> Self {
+        self.rule = rule;
+        self
+    }
+}
+
+impl SubGraphBuilder for AddNn {
+    fn name(&self) -> &str {
+        "add_nn"
+    }
+
+    fn build(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        _rng: &mut SolverRng,
+    ) -> Vec<SubGraph> {
+        let tours = state.tours();
+        if tours.is_empty() {
+            return Vec::new();
+        }
+        let mut sizes: Vec<usize> = tours.iter().map(|t| t.len()).collect();
+        let mid = sizes.len() / 2;
+        let median = *sizes.select_nth_unstable(mid).1 as f64;
+        let per = (self.target as f64 / median.max(1.0)).ceil() as usize;
+        let k = match self.rule {
+            AddNnRule::Closest => 2 * per + 2,
+            AddNnRule::ReferenceK => per,
+        };
+        let target = self.target as f64;
+        let groups = nearest_tours(problem, state, k)
+            .into_iter()
+            .enumerate()
+            .map(|(t, near)| {
+                let mut group = vec![t];
+                if self.rule == AddNnRule::ReferenceK {
+                    group.extend(near);
+                    return group;
+                }
+                let mut size = tours[t].len() as f64;
+                for (i, b) in near.into_iter().enumerate() {
+                    let next = tours[b].len() as f64;
+                    if i > 0 && size + next / 2.0 >= target {
+                        break;
+                    }
+                    group.push(b);
+                    size += next;
+                }
+                group
+            })
+            .collect();
+        unique_subgraphs(state, groups)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::{Instance, Metric, Solution};
+    use rand::SeedableRng;
+
+    /// `tours` tours of `per` customers each, arranged in angular sectors around the depot.
+    fn sectors(tours: usize, per: usize) -> (Problem, WorkingSolution) {
+        let n = tours * per;
+        let mut coords = vec![Point2::new(0.0, 0.0)];
+        let mut routes = Vec::new();
+        for t in 0..tours {
+            let mut r = Vec::new();
+            for j in 0..per {
+                let a = (t as f64 + (j as f64 + 0.5) / per as f64) / tours as f64
+                    * std::f64::consts::TAU;
+                let rho = 50.0 + 10.0 * j as f64;
+                coords.push(Point2::new(rho * a.cos(), rho * a.sin()));
+                r.push((t * per + j + 1) as u32);
+            }
+            routes.push(r);
+        }
+        let mut demands = vec![1; n + 1];
+        demands[0] = 0;
+        let inst = Instance::new("sec", coords, demands, per as u32, Metric::Euclidean).unwrap();
+        let state = WorkingSolution::from_solution(&inst, &Solution::new(routes));
+        (Problem::new(inst), state)
+    }
+
+    #[test]
+    fn disjoint_sweep_partitions_with_sizes_in_bounds() {
+        let (problem, state) = sectors(40, 10);
+        let mut rng = SolverRng::seed_from_u64(1);
+        let sgs = SweepSubGraphs::default().build(&problem, &state, &mut rng);
+        let mut count = [0; 40];
+        for g in &sgs {
+            for &t in g.tours() {
+                count[t] += 1;
+            }
+        }
+        assert!(count.iter().all(|&c| c == 1));
+        // 4 SGs of 9 tours (closed once over 85 customers) and a leftover of 4 tours.
+        let mut sizes: Vec<usize> = sgs.iter().map(SubGraph::num_customers).collect();
+        sizes.sort_unstable();
+        assert_eq!(sizes, vec![40, 90, 90, 90, 90]);
+    }
+
+    #[test]
+    fn sweep_sgs_are_angular_neighbours() {
+        let (problem, state) = sectors(40, 10);
+        let mut rng = SolverRng::seed_from_u64(2);
+        for g in SweepSubGraphs::default().build(&problem, &state, &mut rng) {
+            // Tours t..t+9 (mod 40) are angular neighbours.
+            let t = g.tours();
+            let contiguous = t.windows(2).filter(|w| w[1] != w[0] + 1).count();
+            assert!(contiguous <= 1, "{t:?}");
+        }
+    }
+
+    #[test]
+    fn non_disjoint_sweep_has_no_duplicates() {
+        let (problem, state) = sectors(40, 10);
+        let mut rng = SolverRng::seed_from_u64(3);
+        let sgs = SweepSubGraphs::default()
+            .with_disjoint(false)
+            .build(&problem, &state, &mut rng);
+        assert!(sgs.len() > 4);
+        let keys: HashSet<u64> = sgs.iter().map(SubGraph::key).collect();
+        assert_eq!(keys.len(), sgs.len());
+    }
+
+    #[test]
+    fn leftover_single_tour_is_merged() {
+        let b = SweepSubGraphs::default();
+        let sizes = vec![50; 5];
+        let groups = b.group(0..5, &sizes);
+        assert_eq!(groups, vec![vec![0, 1], vec![2, 3, 4]]);
+    }
+
+    #[test]
+    fn tour_knn_takes_nearest_tours() {
+        let (problem, state) = sectors(40, 10);
+        let mut rng = SolverRng::seed_from_u64(4);
+        let sgs = TourKnn::default().build(&problem, &state, &mut rng);
+        assert_eq!(sgs.len(), 40);
+        for g in &sgs {
+            assert_eq!(g.tours().len(), 9);
+        }
+        let mut near = nearest_tours(&problem, &state, 2).swap_remove(5);
+        near.sort_unstable();
+        assert_eq!(near, vec![4, 6]);
+    }
+
+    #[test]
+    fn kd_tree_and_scan_agree() {
+        let (problem, state) = sectors(200, 3);
+        let lists = nearest_tours(&problem, &state, 4);
+        for (a, near) in lists.iter().enumerate() {
+            let mut scan: Vec<(f64, TourId)> = (0..200)
+                .filter(|&b| b != a)
+                .map(|b| {
+                    (
+                        (state.tour(a).centre() - state.tour(b).centre()).norm_squared(),
+                        b,
+                    )
+                })
+                .collect();
+            scan.sort_by(|x, y| x.0.total_cmp(&y.0).then(x.1.cmp(&y.1)));
+            let d = |i: usize| scan[i].0;
+            assert_eq!(near.len(), 4);
+            for (i, &b) in near.iter().enumerate() {
+                let db = (state.tour(a).centre() - state.tour(b).centre()).norm_squared();
+                assert!((db - d(i)).abs() < 1e-9);
+            }
+        }
+    }
+
+    #[test]
+    fn add_nn_sizes_near_target() {
+        let (problem, state) = sectors(40, 10);
+        let mut rng = SolverRng::seed_from_u64(5);
+        for g in AddNn::default().build(&problem, &state, &mut rng) {
+            assert_eq!(g.num_customers(), 100);
+        }
+        for g in AddNn::default()
+            .with_rule(AddNnRule::ReferenceK)
+            .build(&problem, &state, &mut rng)
+        {
+            assert_eq!(g.num_customers(), 110);
+        }
+    }
+
+    #[test]
+    fn one_and_zero_tours() {
+        let (problem, state) = sectors(1, 5);
+        let mut rng = SolverRng::seed_from_u64(6);
+        let builders: Vec<Box<dyn SubGraphBuilder>> = vec![
+            Box::new(SweepSubGraphs::default()),
+            Box::new(SweepSubGraphs::default().with_disjoint(false)),
+            Box::new(TourKnn::default()),
+            Box::new(AddNn::default()),
+        ];
+        let empty = WorkingSolution::from_solution(problem.instance(), &Solution::default());
+        for mut b in builders {
+            let sgs = b.build(&problem, &state, &mut rng);
+            assert_eq!(sgs.len(), 1, "{}", b.name());
+            assert_eq!(sgs[0].tours(), &[0]);
+            assert!(b.build(&problem, &empty, &mut rng).is_empty());
+        }
+    }
+}
