@@ -120,6 +120,28 @@ fn bad_arguments_fail_cleanly() {
     assert!(!nrr(&["generate", "--n", "5"]).status.success());
 }
 
+#[test]
+fn a_failed_write_removes_the_files_of_the_run() {
+    let tmp = tempfile::tempdir().unwrap();
+    let dir = tmp.path();
+    // Index 2's file name is taken by a directory, so writing it fails after 0 and 1 are done.
+    std::fs::create_dir(dir.join("mixed_n10_s0_002.vrp")).unwrap();
+    // A file that existed before the run is left in place.
+    std::fs::write(dir.join("mixed_n10_s0_000.vrp"), "old").unwrap();
+    let out = generate(dir, &["--n", "10", "--count", "4"]);
+    assert!(!out.status.success());
+    let err = stderr(&out);
+    assert!(
+        err.contains("cannot write") && err.contains("mixed_n10_s0_002.vrp"),
+        "{err}"
+    );
+    assert_eq!(
+        listing(dir),
+        ["mixed_n10_s0_000.vrp", "mixed_n10_s0_002.vrp"],
+        "instance 1 was removed, nothing after 2 was written, no temporary file is left"
+    );
+}
+
 #[cfg(unix)]
 #[test]
 fn unwritable_directory_leaves_no_partial_files() {

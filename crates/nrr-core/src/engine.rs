@@ -533,7 +533,9 @@ impl<'a> Run<'a> {
         self.stats.time_score += t.elapsed();
 
         let t = Instant::now();
-        let selection = self.selector.select(&subgraphs, &scores, &mut self.rng);
+        let selection = self
+            .selector
+            .select(problem, state, &subgraphs, &scores, &mut self.rng);
         self.check_selection(&subgraphs, &selection)?;
         self.stats.time_select += t.elapsed();
 

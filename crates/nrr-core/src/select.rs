@@ -1,5 +1,6 @@
 //! Built-in selection policies over SG scores: greedy, sampling, multi and disjoint.
 
+use crate::state::{Problem, WorkingSolution};
 use crate::strategy::{Keep, Selection, Selector, SolverRng};
 use crate::subgraph::SubGraph;
 use rand::Rng;
@@ -68,7 +69,14 @@ impl Selector for Greedy {
         "greedy"
     }
 
-    fn select(&mut self, _: &[SubGraph], scores: &[f64], rng: &mut SolverRng) -> Selection {
+    fn select(
+        &mut self,
+        _: &Problem,
+        _: &WorkingSolution,
+        _: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng,
+    ) -> Selection {
         Selection {
             chosen: vec![ranked(scores, rng)[0]],
             keep: Keep::Best,
@@ -101,7 +109,14 @@ impl Selector for Sampling {
         "sampling"
     }
 
-    fn select(&mut self, _: &[SubGraph], scores: &[f64], rng: &mut SolverRng) -> Selection {
+    fn select(
+        &mut self,
+        _: &Problem,
+        _: &WorkingSolution,
+        _: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng,
+    ) -> Selection {
         let weights = softmax_weights(scores, self.temperature);
         Selection {
             chosen: draw_without_replacement(weights, 1, rng),
@@ -146,7 +161,14 @@ impl Selector for Multi {
         "multi"
     }
 
-    fn select(&mut self, _: &[SubGraph], scores: &[f64], rng: &mut SolverRng) -> Selection {
+    fn select(
+        &mut self,
+        _: &Problem,
+        _: &WorkingSolution,
+        _: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng,
+    ) -> Selection {
         let weights = softmax_weights(scores, self.temperature);
         Selection {
             chosen: draw_without_replacement(weights, self.count, rng),
@@ -181,7 +203,14 @@ impl Selector for Disjoint {
         "disjoint"
     }
 
-    fn select(&mut self, subgraphs: &[SubGraph], scores: &[f64], rng: &mut SolverRng) -> Selection {
+    fn select(
+        &mut self,
+        _: &Problem,
+        _: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng,
+    ) -> Selection {
         let mut chosen: Vec<usize> = Vec::with_capacity(self.max);
         for i in ranked(scores, rng) {
             if chosen.len() == self.max {

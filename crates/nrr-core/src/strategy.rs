@@ -90,8 +90,15 @@ pub trait Selector {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
-    /// Chooses among `subgraphs` (never empty) given their `scores`.
-    fn select(&mut self, subgraphs: &[SubGraph], scores: &[f64], rng: &mut SolverRng) -> Selection;
+    /// Chooses among `subgraphs` (never empty) of `state` given their `scores`.
+    fn select(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng,
+    ) -> Selection;
 }
 
 /// Rebuilds a batch of ruined SGs, each as a standalone CVRP.

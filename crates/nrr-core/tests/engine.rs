@@ -220,7 +220,14 @@ fn broken_strategies_are_reported_not_trusted() {
         fn name(&self) -> &str {
             "overlapping"
         }
-        fn select(&mut self, _: &[SubGraph], _: &[f64], _: &mut SolverRng) -> Selection {
+        fn select(
+            &mut self,
+            _: &Problem,
+            _: &WorkingSolution,
+            _: &[SubGraph],
+            _: &[f64],
+            _: &mut SolverRng,
+        ) -> Selection {
             Selection {
                 chosen: vec![0, 0],
                 keep: Keep::AllImproving,

@@ -6,12 +6,13 @@
 //! - `uniform`: 100 customers uniform on a `[0, 100000]²` grid, depot uniform, capacity 50,
 //!   demands 1..=9 (what our sub-graphs look like).
 //!
-//! Each starts from a crude sweep split (customers by polar angle, cut when full). Printed per
+//! Each starts from a crude sweep split (customers by polar angle, cut when full; `--start
+//! single` for one route per customer, `--start savings` for a savings solution). Printed per
 //! method: mean cost, mean gap to the best cost any method found on that SG, mean time per SG
 //! on one thread, then the wall time of one 16-SG batch through `Recreate::recreate`.
 //!
 //! ```text
-//! cargo run --release -p nrr-heuristics --example subsolver_quality -- [--sgs 16] [--seed 1] [--vrp PATH]
+//! cargo run --release -p nrr-heuristics --example subsolver_quality -- [--sgs 16] [--seed 1] [--start sweep|single|savings] [--vrp PATH]
 //! ```
 
 use nalgebra::Point2;
@@ -24,8 +25,15 @@ use std::time::Instant;
 
 const SG_SIZE: usize = 100;
 
-/// Coordinates, demands (depot first) and capacity of a CVRPLIB EUC_2D file.
-fn read_vrp(path: &str) -> Result<(Vec<Point2<f64>>, Vec<u32>, u32), String> {
+/// What the example needs from a CVRPLIB file: coordinates, demands (depot first), capacity.
+struct VrpData {
+    coords: Vec<Point2<f64>>,
+    demands: Vec<u32>,
+    capacity: u32,
+}
+
+/// Reads a CVRPLIB EUC_2D file (depot first, as in the X set).
+fn read_vrp(path: &str) -> Result<VrpData, String> {
     let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
     let (mut coords, mut demands, mut capacity) = (Vec::new(), Vec::new(), 0);
     let mut section = "";
@@ -55,7 +63,11 @@ fn read_vrp(path: &str) -> Result<(Vec<Point2<f64>>, Vec<u32>, u32), String> {
             "{path}: not a CVRP EUC_2D file this parser understands"
         ));
     }
-    Ok((coords, demands, capacity))
+    Ok(VrpData {
+        coords,
+        demands,
+        capacity,
+    })
 }
 
 /// The depot and the `k` customers nearest to a random customer.
@@ -113,7 +125,7 @@ type Method = (
 
 fn methods() -> Vec<Method> {
     let mut out: Vec<Method> = vec![
-        ("sweep start".into(), Box::new(|_, s, _| s.clone())),
+        ("warm start".into(), Box::new(|_, s, _| s.clone())),
         (
             "best insertion (random)".into(),
             Box::new(|i, _, r| BestInsertion::new().solve(i, r)),
@@ -144,7 +156,7 @@ fn methods() -> Vec<Method> {
             }),
         ),
         (
-            "sweep + LS".into(),
+            "warm start + LS".into(),
             Box::new(|i, s, r| {
                 SisrRecreate::new()
                     .with_iterations(IterationBudget::Fixed(0))
@@ -169,8 +181,21 @@ fn methods() -> Vec<Method> {
     out
 }
 
-fn evaluate(label: &str, instances: &[Instance], seed: u64) {
-    let starts: Vec<Solution> = instances.iter().map(sweep_split).collect();
+/// The warm start handed to the recreators: `sweep`, `single` (one route per customer) or
+/// `savings` (Clarke-Wright on the sub-instance, like the engine's first iterations).
+fn start_solution(inst: &Instance, kind: &str) -> Solution {
+    match kind {
+        "single" => Solution::new(inst.customers().map(|c| vec![c]).collect()),
+        "savings" => SisrRecreate::new()
+            .with_iterations(IterationBudget::Fixed(0))
+            .with_local_search(false)
+            .solve(inst, None, None, &mut SolverRng::seed_from_u64(0)),
+        _ => sweep_split(inst),
+    }
+}
+
+fn evaluate(label: &str, instances: &[Instance], start: &str, seed: u64) {
+    let starts: Vec<Solution> = instances.iter().map(|i| start_solution(i, start)).collect();
     let methods = methods();
     let mut costs = vec![vec![0.0; instances.len()]; methods.len()];
     let mut times = vec![0.0; methods.len()];
@@ -190,7 +215,7 @@ fn evaluate(label: &str, instances: &[Instance], seed: u64) {
     let routes: f64 =
         starts.iter().map(|s| s.num_routes() as f64).sum::<f64>() / starts.len() as f64;
     println!(
-        "\n{label}: {} SGs of {SG_SIZE} customers (sweep start: {routes:.1} routes)",
+        "\n{label}: {} SGs of {SG_SIZE} customers ({start} start: {routes:.1} routes)",
         instances.len()
     );
     println!(
@@ -248,24 +273,29 @@ fn main() -> Result<(), String> {
             .cloned()
     };
     let sgs: usize = arg("--sgs").and_then(|v| v.parse().ok()).unwrap_or(16);
+    let start = arg("--start").unwrap_or_else(|| "sweep".into());
     let seed: u64 = arg("--seed").and_then(|v| v.parse().ok()).unwrap_or(1);
     let path = arg("--vrp").unwrap_or_else(|| "/work/shared/data/cvrplib/X/X-n1001-k43.vrp".into());
 
     let mut rng = SolverRng::seed_from_u64(seed);
     match read_vrp(&path) {
-        Ok((coords, demands, capacity)) => {
+        Ok(VrpData {
+            coords,
+            demands,
+            capacity,
+        }) => {
             let inst = Instance::new("x", coords, demands, capacity, Metric::RoundedEuclidean)
                 .map_err(|e| e.to_string())?;
             let subs: Vec<Instance> = (0..sgs)
                 .map(|_| knn_subinstance(&inst, SG_SIZE, &mut rng))
                 .collect();
-            evaluate(&format!("X-kNN ({path})"), &subs, seed);
+            evaluate(&format!("X-kNN ({path})"), &subs, &start, seed);
         }
         Err(e) => eprintln!("skipping the X set: {e}"),
     }
     let subs: Vec<Instance> = (0..sgs)
         .map(|_| uniform_instance(SG_SIZE, &mut rng))
         .collect();
-    evaluate("uniform [0,100000]², Q = 50, q = 1..9", &subs, seed);
+    evaluate("uniform [0,100000]², Q = 50, q = 1..9", &subs, &start, seed);
     Ok(())
 }

@@ -92,7 +92,7 @@ impl<'a> LocalSearch<'a> {
             }
             changed = true;
         }
-        plan.recompute_cost(self.m);
+        plan.refresh_edges(self.m);
         changed
     }
 

@@ -10,13 +10,37 @@ pub(crate) const UNROUTED: u32 = u32::MAX;
 
 /// Routes of a sub-instance under construction or improvement. Empty routes may stay in the
 /// list (their slot is reused); [`Plan::to_solution`] drops them.
-#[derive(Debug, Clone, PartialEq, Default)]
+#[derive(Debug, PartialEq, Default)]
 pub(crate) struct Plan {
     pub routes: Vec<Vec<u32>>,
     pub loads: Vec<u32>,
     /// Route index of every node (`route_of[0]` is unused), [`UNROUTED`] if removed.
     pub route_of: Vec<u32>,
+    /// `edges[r][p]`: length of the edge entering position `p` of route `r` (depot at both
+    /// ends, so `routes[r].len() + 1` entries; empty for an empty route).
+    pub edges: Vec<Vec<f64>>,
     pub cost: f64,
+}
+
+impl Clone for Plan {
+    fn clone(&self) -> Self {
+        Self {
+            routes: self.routes.clone(),
+            loads: self.loads.clone(),
+            route_of: self.route_of.clone(),
+            edges: self.edges.clone(),
+            cost: self.cost,
+        }
+    }
+
+    /// Field by field, so that the route buffers are reused (this runs every iteration).
+    fn clone_from(&mut self, source: &Self) {
+        self.routes.clone_from(&source.routes);
+        self.loads.clone_from(&source.loads);
+        self.route_of.clone_from(&source.route_of);
+        self.edges.clone_from(&source.edges);
+        self.cost = source.cost;
+    }
 }
 
 impl Plan {
@@ -26,6 +50,7 @@ impl Plan {
             routes: Vec::new(),
             loads: Vec::new(),
             route_of: vec![UNROUTED; m.num_nodes()],
+            edges: Vec::new(),
             cost: 0.0,
         }
     }
@@ -40,9 +65,32 @@ impl Plan {
             }
             plan.loads.push(m.route_load(r));
             plan.routes.push(r.clone());
+            plan.edges.push(Vec::new());
         }
-        plan.recompute_cost(m);
+        plan.refresh_edges(m);
         plan
+    }
+
+    /// Recomputes the edge lengths of every route and the total cost (after routes were
+    /// edited directly).
+    pub fn refresh_edges(&mut self, m: &DistanceMatrix) {
+        for r in 0..self.routes.len() {
+            self.refresh_route_edges(m, r);
+        }
+        self.recompute_cost(m);
+    }
+
+    fn refresh_route_edges(&mut self, m: &DistanceMatrix, r: usize) {
+        let (route, edges) = (&self.routes[r], &mut self.edges[r]);
+        edges.clear();
+        if route.is_empty() {
+            return;
+        }
+        let mut prev = 0;
+        for &c in route.iter().chain(std::iter::once(&0)) {
+            edges.push(m.get(prev, c));
+            prev = c;
+        }
     }
 
     /// Recomputes the total cost from the matrix (drops accumulated rounding noise).
@@ -73,17 +121,26 @@ impl Plan {
             None => {
                 self.routes.push(Vec::new());
                 self.loads.push(0);
+                self.edges.push(Vec::new());
                 self.routes.len() - 1
             }
         };
         self.routes[id].push(c);
         self.loads[id] = m.demand(c);
         self.route_of[c as usize] = id as u32;
-        self.cost += 2.0 * m.get(0, c);
+        let d = m.get(0, c);
+        self.edges[id].clear();
+        self.edges[id].extend([d, d]);
+        self.cost += 2.0 * d;
     }
 
     /// Inserts `c` at `pos` of route `r` with known cost change `delta`.
     pub fn insert_at(&mut self, m: &DistanceMatrix, c: u32, r: usize, pos: usize, delta: f64) {
+        let route = &self.routes[r];
+        let prev = if pos == 0 { 0 } else { route[pos - 1] };
+        let next = route.get(pos).copied().unwrap_or(0);
+        self.edges[r][pos] = m.get(prev, c);
+        self.edges[r].insert(pos + 1, m.get(c, next));
         self.routes[r].insert(pos, c);
         self.loads[r] += m.demand(c);
         self.route_of[c as usize] = r as u32;
@@ -100,7 +157,7 @@ impl Plan {
         keep: std::ops::Range<usize>,
         removed: &mut Vec<u32>,
     ) {
-        let before = m.route_cost(&self.routes[r]);
+        let before: f64 = self.edges[r].iter().sum();
         let route = &mut self.routes[r];
         let mut write = 0;
         for read in 0..route.len() {
@@ -115,7 +172,8 @@ impl Plan {
             }
         }
         route.truncate(write);
-        self.cost += m.route_cost(&self.routes[r]) - before;
+        self.refresh_route_edges(m, r);
+        self.cost += self.edges[r].iter().sum::<f64>() - before;
     }
 
     /// Cheapest feasible insertion of `c` over all non-empty routes, skipping each position
@@ -136,10 +194,11 @@ impl Plan {
             if route.is_empty() || self.loads[r] + demand > cap {
                 continue;
             }
+            let edges = &self.edges[r];
             let found = if blinker.skip_clear(route.len() + 1) {
-                cheapest_position(m, dc, route)
+                cheapest_position(dc, route, edges)
             } else {
-                cheapest_position_blinking(m, dc, route, blinker, rng)
+                cheapest_position_blinking(dc, route, edges, blinker, rng)
             };
             if let Some((pos, delta)) = found
                 && delta < best_delta
@@ -169,20 +228,19 @@ impl Plan {
 
 /// The cheapest position to insert the customer whose distance row is `dc` into `route`.
 #[inline]
-fn cheapest_position(m: &DistanceMatrix, dc: &[f64], route: &[u32]) -> Option<(usize, f64)> {
+fn cheapest_position(dc: &[f64], route: &[u32], edges: &[f64]) -> Option<(usize, f64)> {
     let mut best = (0, f64::INFINITY);
-    let mut prev = 0u32;
     let mut d_prev = dc[0];
+    let edges = &edges[..route.len() + 1];
     for (pos, &next) in route.iter().enumerate() {
         let d_next = dc[next as usize];
-        let delta = d_prev + d_next - m.get(prev, next);
+        let delta = d_prev + d_next - edges[pos];
         if delta < best.1 {
             best = (pos, delta);
         }
-        prev = next;
         d_prev = d_next;
     }
-    let delta = d_prev + dc[0] - m.get(prev, 0);
+    let delta = d_prev + dc[0] - edges[route.len()];
     if delta < best.1 {
         best = (route.len(), delta);
     }
@@ -191,9 +249,9 @@ fn cheapest_position(m: &DistanceMatrix, dc: &[f64], route: &[u32]) -> Option<(u
 
 /// [`cheapest_position`] with each position skipped by the blinker.
 fn cheapest_position_blinking(
-    m: &DistanceMatrix,
     dc: &[f64],
     route: &[u32],
+    edges: &[f64],
     blinker: &mut Blinker,
     rng: &mut SolverRng,
 ) -> Option<(usize, f64)> {
@@ -201,7 +259,7 @@ fn cheapest_position_blinking(
     let mut prev = 0u32;
     for (pos, &next) in route.iter().chain(std::iter::once(&0)).enumerate() {
         if !blinker.blink(rng) {
-            let delta = dc[prev as usize] + dc[next as usize] - m.get(prev, next);
+            let delta = dc[prev as usize] + dc[next as usize] - edges[pos];
             if delta < best.1 {
                 best = (pos, delta);
             }

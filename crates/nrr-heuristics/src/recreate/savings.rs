@@ -17,7 +17,7 @@ pub(crate) fn savings_routes(m: &DistanceMatrix) -> Vec<Vec<u32>> {
             }
         }
     }
-    pairs.sort_by(|a, b| b.0.total_cmp(&a.0).then((a.1, a.2).cmp(&(b.1, b.2))));
+    pairs.sort_unstable_by(|a, b| b.0.total_cmp(&a.0).then((a.1, a.2).cmp(&(b.1, b.2))));
 
     let mut routes: Vec<Vec<u32>> = (1..=n as u32).map(|c| vec![c]).collect();
     let mut loads: Vec<u32> = (1..=n as u32).map(|c| m.demand(c)).collect();
@@ -51,4 +51,30 @@ pub(crate) fn savings_routes(m: &DistanceMatrix) -> Vec<Vec<u32>> {
     }
     routes.retain(|r| !r.is_empty());
     routes
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::{Instance, Metric, Solution};
+
+    #[test]
+    fn savings_is_feasible_and_merges_a_line() {
+        // Customers on a ray from the depot: savings chains them while capacity allows.
+        let coords = (0..=6).map(|i| Point2::new(10.0 * i as f64, 0.0)).collect();
+        let inst = Instance::new(
+            "line",
+            coords,
+            vec![0, 1, 1, 1, 1, 1, 1],
+            3,
+            Metric::RoundedEuclidean,
+        )
+        .unwrap();
+        let m = DistanceMatrix::new(&inst);
+        let sol = Solution::new(savings_routes(&m));
+        sol.validate(&inst).unwrap();
+        assert_eq!(sol.num_routes(), 2);
+        assert_eq!(sol.cost(&inst), 60.0 + 120.0);
+    }
 }

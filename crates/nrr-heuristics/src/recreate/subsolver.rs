@@ -85,8 +85,8 @@ impl Default for SisrRecreate {
             split_rate: 0.5,
             split_depth: 0.01,
             blink_rate: 0.01,
-            start_temperature: 0.1,
-            end_temperature: 0.005,
+            start_temperature: 1.0,
+            end_temperature: 0.03,
             savings_start: false,
             local_search: true,
             neighbours: 20,
@@ -138,7 +138,8 @@ impl SisrRecreate {
     }
 
     /// Annealing temperatures at the first and last iteration, as multiples of the start
-    /// solution's mean edge length (defaults 0.1 and 0.005). Zero gives a descent.
+    /// solution's mean edge length (defaults 1.0 and 0.03, tuned on 100-customer SGs). A start
+    /// of zero gives a pure descent; an end of zero cools to a thousandth of the start.
     pub fn with_temperatures(mut self, start: f64, end: f64) -> Self {
         self.start_temperature = start.max(0.0);
         self.end_temperature = end.max(0.0);
@@ -219,8 +220,12 @@ impl SisrRecreate {
             let eps = 1e-9 * m.max_dist().max(1.0);
             let mean_edge = cur.cost / (n + cur.num_used_routes()) as f64;
             let mut temp = self.start_temperature * mean_edge;
-            let end = self.end_temperature * mean_edge;
-            let cool = if temp > 0.0 && end > 0.0 {
+            // An end temperature of zero cools to a thousandth of the start.
+            let end = match self.end_temperature * mean_edge {
+                e if e > 0.0 => e,
+                _ => temp * 1e-3,
+            };
+            let cool = if temp > 0.0 {
                 (end / temp).powf(1.0 / iterations as f64)
             } else {
                 1.0
@@ -326,9 +331,9 @@ impl SisrRecreate {
         removed.shuffle(rng);
         match rng.random_range(0..11u32) {
             0..4 => {}
-            4..8 => removed.sort_by_key(|&c| std::cmp::Reverse(m.demand(c))),
-            8..10 => removed.sort_by(|&a, &b| m.get(0, b).total_cmp(&m.get(0, a))),
-            _ => removed.sort_by(|&a, &b| m.get(0, a).total_cmp(&m.get(0, b))),
+            4..8 => removed.sort_unstable_by_key(|&c| std::cmp::Reverse(m.demand(c))),
+            8..10 => removed.sort_unstable_by(|&a, &b| m.get(0, b).total_cmp(&m.get(0, a))),
+            _ => removed.sort_unstable_by(|&a, &b| m.get(0, a).total_cmp(&m.get(0, b))),
         }
     }
 }

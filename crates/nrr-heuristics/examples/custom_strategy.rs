@@ -1,0 +1,76 @@
+//! Plugging a user-written selection policy into the engine next to the built-in strategies.
+//!
+//! `FarthestFromDepot` ruins the sub-graph whose tours lie farthest from the depot on average
+//! (it ignores the scores); everything else is the `nrr-heuristic` configuration.
+//!
+//! Run with `cargo run --release -p nrr-heuristics --example custom_strategy`.
+
+use nrr_core::{
+    Engine, Keep, Problem, Selection, Selector, SolverRng, Stop, SubGraph, WorkingSolution,
+};
+use nrr_heuristics::accept::SimulatedAnnealing;
+use nrr_heuristics::{PotentialScorer, Savings, SisrRecreate, SweepSubGraphs};
+use std::path::Path;
+
+/// Picks the SG whose tour centres are farthest from the depot on average.
+struct FarthestFromDepot;
+
+impl Selector for FarthestFromDepot {
+    fn name(&self) -> &str {
+        "farthest-from-depot"
+    }
+
+    fn select(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        _scores: &[f64],
+        _rng: &mut SolverRng,
+    ) -> Selection {
+        let depot = problem.instance().depot();
+        let distance = |g: &SubGraph| {
+            let total: f64 = g
+                .tours()
+                .iter()
+                .map(|&t| (state.tour(t).centre() - depot).norm())
+                .sum();
+            total / g.tours().len() as f64
+        };
+        let farthest = (0..subgraphs.len())
+            .max_by(|&a, &b| distance(&subgraphs[a]).total_cmp(&distance(&subgraphs[b])))
+            .expect("the engine never passes an empty list");
+        Selection {
+            chosen: vec![farthest],
+            keep: Keep::Best,
+        }
+    }
+}
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/X-n101-k25.vrp");
+    let problem = Problem::new(nrr_data::read_vrp(&path)?);
+
+    let result = Engine::new(&problem)
+        .with_init(Box::new(Savings::default()))
+        .with_subgraphs(Box::new(SweepSubGraphs::default().with_target(40)))
+        .with_scorer(Box::new(PotentialScorer::default()))
+        .with_selector(Box::new(FarthestFromDepot))
+        .with_recreate(Box::new(SisrRecreate::default()))
+        .with_acceptance(Box::new(SimulatedAnnealing::default()))
+        .with_stop(Stop::Iterations(200))
+        .with_seed(7)
+        .run()?;
+
+    result.solution.validate(problem.instance())?;
+    println!(
+        "{}: savings {} -> {} after {} iterations ({} improvements)",
+        problem.instance().name(),
+        result.initial_cost,
+        result.cost,
+        result.stats.iterations,
+        result.stats.improvements
+    );
+    assert!(result.cost <= result.initial_cost);
+    Ok(())
+}
