@@ -3,8 +3,8 @@
 
 use crate::accept::SimulatedAnnealing;
 use crate::{
-    BestInsertion, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep, SweepSubGraphs,
-    TourKnn,
+    BestInsertion, IterationBudget, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep,
+    SweepSubGraphs, TourKnn,
 };
 use nrr_core::select::{Disjoint, Multi};
 use nrr_core::{
@@ -27,7 +27,8 @@ pub enum Method {
     /// best-insertion recreate, simulated annealing.
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init,
-    /// disjoint sweep SGs, potential scores, disjoint selection (16), simulated annealing.
+    /// disjoint sweep SGs (200 customers), potential scores, disjoint selection (16),
+    /// simulated annealing.
     NrrHeuristic,
 }
 
@@ -83,6 +84,16 @@ pub const RESTART: Restart = Restart {
     from: RestartFrom::Best,
 };
 
+/// SG size of `nrr-heuristic`: 200 customers, not the paper's 100 (which suits POMO trained on
+/// N = 100). On X-n251/502/1001 at 10 s, sizes 50/100/150/200/250/300/400 were measured; 200–250
+/// were best (e.g. X-n502-k39: 1.64 % gap at 100, 0.19 % at 200 with 50 SISR iterations per
+/// customer).
+pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
+
+/// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
+/// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
+pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
+
 /// The engine of a loop method, without stop rule, seed or observers; `None` for the
 /// construction methods.
 ///
@@ -113,10 +124,14 @@ pub fn engine(method: Method, problem: &Problem) -> Option<Engine<'_>> {
                 .with_recreate(Box::new(BestInsertion::default())),
         ),
         Method::NrrHeuristic => Some(
-            base.with_subgraphs(Box::new(SweepSubGraphs::default()))
-                .with_scorer(Box::new(PotentialScorer::default()))
-                .with_selector(Box::new(Disjoint::default()))
-                .with_recreate(Box::new(SisrRecreate::default())),
+            base.with_subgraphs(Box::new(
+                SweepSubGraphs::default().with_target(NRR_HEURISTIC_SG_TARGET),
+            ))
+            .with_scorer(Box::new(PotentialScorer::default()))
+            .with_selector(Box::new(Disjoint::default()))
+            .with_recreate(Box::new(SisrRecreate::default().with_iterations(
+                IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+            ))),
         ),
     }
 }
