@@ -5,7 +5,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nrr_core::{Event, Observer, Problem, RunResult, Stop};
 use nrr_heuristics::methods::{Method, solve};
 use serde::Serialize;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -179,20 +178,11 @@ fn print_text(s: &Summary) {
     }
 }
 
-/// Writes `seconds,best_cost` rows to a temporary file, then renames it into place.
+/// Writes `seconds,best_cost` rows (atomically: no partial file on failure).
 fn write_trajectory(path: &Path, result: &RunResult) -> anyhow::Result<()> {
-    let tmp = path.with_extension("csv.tmp");
-    let write = || -> std::io::Result<()> {
-        let mut out = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        writeln!(out, "seconds,best_cost")?;
-        for p in &result.trajectory.points {
-            writeln!(out, "{:.6},{}", p.seconds, p.best_cost)?;
-        }
-        out.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, path)
-    };
-    write().map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        anyhow::anyhow!("writing trajectory {}: {e}", path.display())
-    })
+    let mut text = String::from("seconds,best_cost\n");
+    for p in &result.trajectory.points {
+        text.push_str(&format!("{:.6},{}\n", p.seconds, p.best_cost));
+    }
+    Ok(nrr_data::write_file_atomic(path, text.as_bytes())?)
 }

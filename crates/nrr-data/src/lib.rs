@@ -18,3 +18,5 @@ pub use generate::{
 pub use vrp_write::{format_vrp, write_vrp};
 mod bks;
 pub use bks::{Bks, bks_from_table, find_bks};
+mod atomic;
+pub use atomic::write_file_atomic;

@@ -5,12 +5,11 @@
 //! node `c + 1` of the `.vrp`); the depot is implicit at both ends of each route.
 
 use crate::DataError;
+use crate::atomic::write_file_atomic;
 use crate::vrp_read::excerpt;
 use nrr_core::{NodeId, Route, Solution};
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 /// The content of a `.sol` file: the routes and the cost the file claims.
 ///
@@ -184,55 +183,7 @@ pub fn format_sol(solution: &Solution, cost: f64) -> String {
 /// The text goes to a temporary file in the same directory, which is then renamed over
 /// `path`, so a failed write never leaves a partial file behind.
 pub fn write_sol(path: &Path, solution: &Solution, cost: f64) -> Result<(), DataError> {
-    write_atomically(path, format_sol(solution, cost).as_bytes())
-}
-
-/// Writes `bytes` to `path` through a temporary file in the same directory and a rename.
-pub(crate) fn write_atomically(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let io_err = |source| DataError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let Some(name) = path.file_name() else {
-        return Err(io_err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "not a file path",
-        )));
-    };
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let mut attempts = 0;
-    let (tmp, mut handle): (PathBuf, std::fs::File) = loop {
-        let tmp = dir.join(format!(
-            ".{}.{}-{}.tmp",
-            name.to_string_lossy(),
-            std::process::id(),
-            COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-        {
-            Ok(f) => break (tmp, f),
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempts < 100 => {
-                attempts += 1;
-            }
-            Err(e) => return Err(io_err(e)),
-        }
-    };
-    let written = handle.write_all(bytes).and_then(|()| handle.sync_all());
-    drop(handle);
-    match written.and_then(|()| std::fs::rename(&tmp, path)) {
-        Ok(()) => Ok(()),
-        Err(e) => {
-            let _ = std::fs::remove_file(&tmp);
-            Err(io_err(e))
-        }
-    }
+    write_file_atomic(path, format_sol(solution, cost).as_bytes())
 }
 
 fn strip_prefix_ignore_case<'t>(s: &'t str, prefix: &str) -> Option<&'t str> {

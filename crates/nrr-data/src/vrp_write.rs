@@ -24,11 +24,10 @@
 //! what `EUC_2D` with integer coordinates means; explicit matrices are not written.
 
 use crate::DataError;
+use crate::atomic::write_file_atomic;
 use nrr_core::{Instance, Metric};
 use std::fmt::Write as _;
-use std::io::Write as _;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 /// Largest coordinate magnitude written: beyond 2^53 an `f64` no longer holds every integer.
 const MAX_COORD: f64 = 9_007_199_254_740_992.0;
@@ -100,7 +99,7 @@ pub fn format_vrp(inst: &Instance, comment: &str) -> Result<String, DataError> {
 /// [`DataError::Io`] naming `path` when the file cannot be created, written or renamed.
 pub fn write_vrp(path: &Path, inst: &Instance, comment: &str) -> Result<(), DataError> {
     let text = format_vrp(inst, comment)?;
-    write_atomic(path, text.as_bytes())
+    write_file_atomic(path, text.as_bytes())
 }
 
 fn check_writable(inst: &Instance, comment: &str) -> Result<(), DataError> {
@@ -143,56 +142,6 @@ fn check_writable(inst: &Instance, comment: &str) -> Result<(), DataError> {
         }
     }
     Ok(())
-}
-
-/// Distinguishes the temporary files of concurrent writers within this process.
-static TEMP_COUNTER: AtomicU64 = AtomicU64::new(0);
-
-/// Writes `bytes` to `path` through a temporary sibling file and a rename.
-pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
-    let io_err = |source: std::io::Error| DataError::Io {
-        path: path.to_path_buf(),
-        source,
-    };
-    let file_name = path.file_name().ok_or_else(|| {
-        io_err(std::io::Error::new(
-            std::io::ErrorKind::InvalidInput,
-            "the path does not name a file",
-        ))
-    })?;
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let (tmp, mut file) = loop {
-        let tmp = dir.join(format!(
-            ".{}.{}.{}.tmp",
-            file_name.to_string_lossy(),
-            std::process::id(),
-            TEMP_COUNTER.fetch_add(1, Ordering::Relaxed)
-        ));
-        match std::fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-        {
-            Ok(file) => break (tmp, file),
-            // A stale file of an earlier process with the same id: take the next number.
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(io_err(e)),
-        }
-    };
-    let written = file
-        .write_all(bytes)
-        .and_then(|()| file.sync_all())
-        .and_then(|()| {
-            drop(file);
-            std::fs::rename(&tmp, path)
-        });
-    written.map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        io_err(e)
-    })
 }
 
 #[cfg(test)]

@@ -1,0 +1,276 @@
+"""POMO (REINFORCE, shared multi-start baseline) training on CPU.
+
+New run:
+    nice -n 10 env OMP_NUM_THREADS=1 training/.venv/bin/python training/train.py \
+        --run n50 --n 50 --batch 64 --steps-per-epoch 250 --epochs 1000
+Resume (config, rng state, optimizer and step are taken from the checkpoint):
+    nice -n 10 env OMP_NUM_THREADS=1 training/.venv/bin/python training/train.py \
+        --run n50 --resume
+Start a new run from another run's weights (e.g. the n=50 model for n=100):
+    ... train.py --run n100 --n 100 --batch 32 --init-from training/checkpoints/n50/best.pt
+"""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import os
+import resource
+import sys
+import time
+from pathlib import Path
+
+os.environ.setdefault("OMP_NUM_THREADS", "1")
+
+import numpy as np
+import torch
+
+HERE = Path(__file__).resolve().parent
+sys.path.insert(0, str(HERE))
+
+from nrr_train import data as D  # noqa: E402
+from nrr_train.model import PomoCVRP, evaluate, rollout  # noqa: E402
+from nrr_train.savings import savings_costs  # noqa: E402
+
+DEFAULTS = {
+    "n": 50,
+    "batch": 64,
+    "steps_per_epoch": 250,
+    "epochs": 1000,
+    "layers": 3,
+    "dim": 128,
+    "heads": 8,
+    "lr": 1e-4,
+    "weight_decay": 1e-6,
+    "grad_clip": 1.0,
+    "mixed_share": 0.5,
+    "val_size": 200,
+    "val_seed": 12345,
+    "seed": 1,
+    "ckpt_minutes": 10.0,
+}
+
+
+def peak_rss_mb() -> float:
+    return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def train_step(model, opt, rng, cfg) -> dict:
+    inst = D.generate_train_batch(rng, cfg["batch"], cfg["n"], cfg["mixed_share"])
+    t = D.to_torch(inst)
+    cost, logp, _ = rollout(model, *t, mode="sample")
+    adv = cost.mean(dim=1, keepdim=True) - cost  # reward = -cost, baseline = mean over rollouts
+    loss = -(adv.detach() * logp).mean()
+    opt.zero_grad(set_to_none=True)
+    loss.backward()
+    gnorm = torch.nn.utils.clip_grad_norm_(model.parameters(), cfg["grad_clip"])
+    opt.step()
+    return {"loss": float(loss.detach()), "cost": float(cost.mean()), "best": float(cost.min(1).values.mean()), "gnorm": float(gnorm)}
+
+
+def _elapsed_from_csv(path: Path, step: int) -> float:
+    """Elapsed seconds logged at `step` (checkpoints written before elapsed_s was stored)."""
+    try:
+        with open(path) as f:
+            for row in csv.DictReader(f):
+                if int(row["step"]) == step:
+                    return float(row["elapsed_s"])
+    except (OSError, KeyError, ValueError):
+        pass
+    return 0.0
+
+
+def save_atomic(obj, path: Path):
+    tmp = path.with_suffix(path.suffix + ".tmp")
+    torch.save(obj, tmp)
+    os.replace(tmp, path)
+
+
+def make_state(model, opt, cfg, step, epoch, rng, best, history, elapsed=0.0):
+    return {
+        "elapsed_s": elapsed,
+        "model": model.state_dict(),
+        "optimizer": opt.state_dict(),
+        "config": cfg,
+        "model_config": model.config(),
+        "step": step,
+        "epoch": epoch,
+        "np_rng": rng.bit_generator.state,
+        "torch_rng": torch.get_rng_state(),
+        "best_val": best,
+        "val_history": history,
+        "saved_at": time.time(),
+    }
+
+
+class Logger:
+    def __init__(self, log_dir: Path, run: str):
+        log_dir.mkdir(parents=True, exist_ok=True)
+        self.text = open(log_dir / f"{run}.log", "a", buffering=1)
+        self.step_path = log_dir / f"{run}.csv"
+        self.val_path = log_dir / f"{run}-val.csv"
+        new_step = not self.step_path.exists()
+        new_val = not self.val_path.exists()
+        self.step_f = open(self.step_path, "a", newline="", buffering=1)
+        self.val_f = open(self.val_path, "a", newline="", buffering=1)
+        self.step_w = csv.writer(self.step_f)
+        self.val_w = csv.writer(self.val_f)
+        if new_step:
+            self.step_w.writerow(["step", "epoch", "loss", "train_cost", "train_best", "grad_norm", "sec_step", "elapsed_s", "peak_rss_mb"])
+        if new_val:
+            self.val_w.writerow(["step", "epoch", "val_greedy", "val_aug8", "savings", "impr_greedy_pct", "impr_aug8_pct", "val_sec", "elapsed_s"])
+
+    def info(self, msg: str):
+        line = f"{time.strftime('%Y-%m-%d %H:%M:%S')} {msg}"
+        print(line, flush=True)
+        self.text.write(line + "\n")
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--run", default=None, help="run name (default: basename of --out-dir, or n<N>)")
+    ap.add_argument("--out-dir", default=None, help="checkpoint dir (default training/checkpoints/<run>)")
+    ap.add_argument("--log-dir", default=str(HERE / "logs"))
+    ap.add_argument("--resume", action="store_true", help="continue from <out-dir>/latest.pt")
+    ap.add_argument("--init-from", default=None, help="new run, model weights from this checkpoint")
+    ap.add_argument("--max-steps", type=int, default=None, help="stop after this global step (testing)")
+    ap.add_argument("--no-val", action="store_true", help="skip validation (testing)")
+    for key, val in DEFAULTS.items():
+        ap.add_argument("--" + key.replace("_", "-"), type=type(val), default=None, help=f"default {val}")
+    args = ap.parse_args(argv)
+
+    torch.set_num_threads(1)
+    torch.set_num_interop_threads(1)
+
+    run = args.run or (Path(args.out_dir).name if args.out_dir else None)
+    overrides = {k: getattr(args, k) for k in DEFAULTS if getattr(args, k) is not None}
+    if run is None:
+        run = f"n{overrides.get('n', DEFAULTS['n'])}"
+    out_dir = Path(args.out_dir) if args.out_dir else HERE / "checkpoints" / run
+    out_dir.mkdir(parents=True, exist_ok=True)
+    latest_path, best_path = out_dir / "latest.pt", out_dir / "best.pt"
+
+    ckpt = None
+    if args.resume:
+        if not latest_path.exists():
+            raise SystemExit(f"--resume: {latest_path} does not exist")
+        ckpt = torch.load(latest_path, map_location="cpu", weights_only=False)
+        cfg = dict(ckpt["config"])
+        # only schedule-type settings may change on resume
+        for k in ("epochs", "steps_per_epoch", "batch", "lr", "grad_clip", "ckpt_minutes", "mixed_share"):
+            if k in overrides:
+                cfg[k] = overrides[k]
+        bad = [k for k in overrides if k not in cfg or overrides[k] != cfg[k]]
+        if bad:
+            raise SystemExit(f"--resume: cannot change {bad} of an existing run")
+    else:
+        if latest_path.exists():
+            raise SystemExit(f"{latest_path} exists: use --resume or another --run/--out-dir")
+        cfg = {**DEFAULTS, **overrides}
+    cfg["run"] = run
+
+    log = Logger(Path(args.log_dir), run)
+    model = PomoCVRP(dim=cfg["dim"], layers=cfg["layers"], heads=cfg["heads"])
+    opt = torch.optim.Adam(model.parameters(), lr=cfg["lr"], weight_decay=cfg["weight_decay"])
+    rng = np.random.default_rng(cfg["seed"])
+    torch.manual_seed(cfg["seed"])
+    step, epoch, best, history = 0, 0, None, []
+    t_offset = 0.0  # training seconds before this process (resume)
+    if ckpt is not None:
+        model.load_state_dict(ckpt["model"])
+        opt.load_state_dict(ckpt["optimizer"])
+        for g in opt.param_groups:
+            g["lr"] = cfg["lr"]
+        rng.bit_generator.state = ckpt["np_rng"]
+        torch.set_rng_state(ckpt["torch_rng"])
+        step, epoch, best, history = ckpt["step"], ckpt["epoch"], ckpt["best_val"], ckpt.get("val_history", [])
+        t_offset = float(ckpt.get("elapsed_s", _elapsed_from_csv(log.step_path, step)))
+        log.info(f"resumed {latest_path} at step {step} epoch {epoch} best {best} elapsed {t_offset:.0f}s")
+    elif args.init_from:
+        src = torch.load(args.init_from, map_location="cpu", weights_only=False)
+        model.load_state_dict(src["model"])
+        cfg["init_from"] = str(args.init_from)
+        log.info(f"new run {run}, weights from {args.init_from}")
+    else:
+        log.info(f"new run {run}")
+    log.info("config " + json.dumps(cfg))
+    n_params = sum(p.numel() for p in model.parameters())
+    log.info(f"model {model.config()} params {n_params}")
+
+    # fixed validation set + savings reference (cached next to the checkpoints)
+    val = D.validation_set(cfg["n"], cfg["val_size"], cfg["val_seed"], "mixed")
+    val_t = D.to_torch(val)
+    sav_path = out_dir / "savings_val.json"
+    if sav_path.exists():
+        sav = json.loads(sav_path.read_text())
+    else:
+        t0 = time.time()
+        costs = savings_costs(val)
+        sav = {"n": cfg["n"], "size": cfg["val_size"], "seed": cfg["val_seed"], "mean": float(costs.mean()), "costs": costs.tolist()}
+        sav_path.write_text(json.dumps(sav))
+        log.info(f"savings on validation set: {sav['mean']:.4f} ({time.time() - t0:.1f}s)")
+
+    def validate():
+        t0 = time.time()
+        g = float(evaluate(model, *val_t, aug=False).mean())
+        a = float(evaluate(model, *val_t, aug=True).mean())
+        s = sav["mean"]
+        rec = {"step": step, "epoch": epoch, "val_greedy": g, "val_aug8": a, "savings": s,
+               "impr_greedy_pct": 100 * (s - g) / s, "impr_aug8_pct": 100 * (s - a) / s, "val_sec": time.time() - t0}
+        log.val_w.writerow([step, epoch, f"{g:.5f}", f"{a:.5f}", f"{s:.5f}", f"{rec['impr_greedy_pct']:.3f}",
+                            f"{rec['impr_aug8_pct']:.3f}", f"{rec['val_sec']:.1f}", f"{elapsed():.0f}"])
+        log.info(f"VAL step {step} epoch {epoch}: greedy {g:.4f} aug8 {a:.4f} savings {s:.4f} "
+                 f"-> {rec['impr_greedy_pct']:+.2f}% / {rec['impr_aug8_pct']:+.2f}% vs savings ({rec['val_sec']:.0f}s)")
+        return rec
+
+    def checkpoint(tag: str, val_rec=None):
+        nonlocal best
+        if val_rec is not None:
+            history.append(val_rec)
+            if best is None or val_rec["val_aug8"] < best:
+                best = val_rec["val_aug8"]
+                save_atomic(make_state(model, opt, cfg, step, epoch, rng, best, history, elapsed()), best_path)
+                log.info(f"new best {best:.4f} -> {best_path}")
+        save_atomic(make_state(model, opt, cfg, step, epoch, rng, best, history, elapsed()), latest_path)
+        log.info(f"checkpoint ({tag}) step {step} -> {latest_path}")
+
+    t_start = time.time()
+
+    def elapsed() -> float:
+        return t_offset + time.time() - t_start
+
+    last_ckpt = time.time()
+    if step == 0 and not args.no_val:
+        rec = validate()
+        history.append(rec)
+    model.train()
+    total_steps = cfg["epochs"] * cfg["steps_per_epoch"]
+    while step < total_steps:
+        t0 = time.time()
+        st = train_step(model, opt, rng, cfg)
+        step += 1
+        dt = time.time() - t0
+        log.step_w.writerow([step, epoch, f"{st['loss']:.5f}", f"{st['cost']:.5f}", f"{st['best']:.5f}",
+                             f"{st['gnorm']:.4f}", f"{dt:.3f}", f"{elapsed():.0f}", f"{peak_rss_mb():.0f}"])
+        if step % 10 == 0 or step <= 3:
+            log.info(f"step {step} ep {epoch} loss {st['loss']:+.4f} cost {st['cost']:.4f} best {st['best']:.4f} "
+                     f"gnorm {st['gnorm']:.3f} {dt:.2f}s/step rss {peak_rss_mb():.0f}MB")
+        end_of_epoch = step % cfg["steps_per_epoch"] == 0
+        if end_of_epoch:
+            epoch += 1
+            rec = None if args.no_val else validate()
+            checkpoint("epoch", rec)
+            last_ckpt = time.time()
+        elif time.time() - last_ckpt > 60 * cfg["ckpt_minutes"]:
+            checkpoint("timer")
+            last_ckpt = time.time()
+        if args.max_steps is not None and step >= args.max_steps:
+            if not end_of_epoch:
+                checkpoint("max-steps")
+            break
+    log.info(f"done at step {step}")
+
+
+if __name__ == "__main__":
+    main()
