@@ -3,8 +3,8 @@
 
 use crate::accept::SimulatedAnnealing;
 use crate::{
-    BestInsertion, IterationBudget, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep,
-    SweepSubGraphs, TourKnn,
+    BestInsertion, InsertionOrder, IterationBudget, PotentialScorer, RandomScorer, Savings,
+    SisrRecreate, Sweep, SweepSubGraphs, TourKnn,
 };
 use nrr_core::select::{Disjoint, Multi};
 use nrr_core::{
@@ -24,7 +24,8 @@ pub enum Method {
     /// The sweep construction alone.
     Sweep,
     /// The paper's RR baseline: savings init, random scores, tour_knn SGs, multi selection (8),
-    /// best-insertion recreate, simulated annealing.
+    /// best-insertion recreate (farthest customer first: in random order it never improved a
+    /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init,
     /// disjoint sweep SGs (200 customers), potential scores, disjoint selection (16),
@@ -121,7 +122,9 @@ pub fn engine(method: Method, problem: &Problem) -> Option<Engine<'_>> {
             base.with_subgraphs(Box::new(TourKnn::default()))
                 .with_scorer(Box::new(RandomScorer))
                 .with_selector(Box::new(Multi::default()))
-                .with_recreate(Box::new(BestInsertion::default())),
+                .with_recreate(Box::new(
+                    BestInsertion::default().with_order(InsertionOrder::FarthestFirst),
+                )),
         ),
         Method::NrrHeuristic => Some(
             base.with_subgraphs(Box::new(

@@ -1,14 +1,6 @@
-pub fn add(left: u64, right: u64) -> u64 {
-    left + right
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn it_works() {
-        let result = add(2, 2);
-        assert_eq!(result, 4);
-    }
-}
+//! `nrr-neural`: learned strategies for the `nrr-core` engine.
+//!
+//! This crate will hold the POMO recreate and the GNN scorer running ONNX models through the
+//! `ort` crate (issue 5). The models are trained and exported by `training/` into `models/`;
+//! the Rust side is not written yet, so the crate is empty for now.
+#![deny(missing_docs)]
