@@ -463,6 +463,12 @@ impl<'a> Run<'a> {
                 if improves(state.cost(), self.best_cost) {
                     self.best_cost = state.cost();
                     self.best_is_current = true;
+                    self.stats.improvements += 1;
+                    self.emit(Event::NewBest {
+                        iteration: self.stats.iterations,
+                        elapsed: self.start.elapsed(),
+                        cost: self.best_cost,
+                    });
                 }
             }
         }
