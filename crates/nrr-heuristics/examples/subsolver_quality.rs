@@ -25,51 +25,6 @@ use std::time::Instant;
 
 const SG_SIZE: usize = 100;
 
-/// What the example needs from a CVRPLIB file: coordinates, demands (depot first), capacity.
-struct VrpData {
-    coords: Vec<Point2<f64>>,
-    demands: Vec<u32>,
-    capacity: u32,
-}
-
-/// Reads a CVRPLIB EUC_2D file (depot first, as in the X set).
-fn read_vrp(path: &str) -> Result<VrpData, String> {
-    let text = std::fs::read_to_string(path).map_err(|e| format!("{path}: {e}"))?;
-    let (mut coords, mut demands, mut capacity) = (Vec::new(), Vec::new(), 0);
-    let mut section = "";
-    for line in text.lines() {
-        let fields: Vec<&str> = line.split_whitespace().collect();
-        let Some(&first) = fields.first() else {
-            continue;
-        };
-        match first.trim_end_matches(':') {
-            "CAPACITY" => capacity = fields.last().and_then(|v| v.parse().ok()).unwrap_or(0),
-            "NODE_COORD_SECTION" => section = "coord",
-            "DEMAND_SECTION" => section = "demand",
-            "DEPOT_SECTION" | "EOF" => section = "",
-            _ if section == "coord" && fields.len() >= 3 => {
-                let x: f64 = fields[1].parse().map_err(|_| format!("bad line {line}"))?;
-                let y: f64 = fields[2].parse().map_err(|_| format!("bad line {line}"))?;
-                coords.push(Point2::new(x, y));
-            }
-            _ if section == "demand" && fields.len() >= 2 => {
-                demands.push(fields[1].parse().map_err(|_| format!("bad line {line}"))?);
-            }
-            _ => {}
-        }
-    }
-    if coords.len() != demands.len() || coords.len() < 2 || capacity == 0 {
-        return Err(format!(
-            "{path}: not a CVRP EUC_2D file this parser understands"
-        ));
-    }
-    Ok(VrpData {
-        coords,
-        demands,
-        capacity,
-    })
-}
-
 /// The depot and the `k` customers nearest to a random customer.
 fn knn_subinstance(inst: &Instance, k: usize, rng: &mut SolverRng) -> Instance {
     let centre = inst.coord(rng.random_range(1..=inst.num_customers() as u32));
@@ -275,17 +230,17 @@ fn main() -> Result<(), String> {
     let sgs: usize = arg("--sgs").and_then(|v| v.parse().ok()).unwrap_or(16);
     let start = arg("--start").unwrap_or_else(|| "sweep".into());
     let seed: u64 = arg("--seed").and_then(|v| v.parse().ok()).unwrap_or(1);
-    let path = arg("--vrp").unwrap_or_else(|| "/work/shared/data/cvrplib/X/X-n1001-k43.vrp".into());
+    let path = arg("--vrp").unwrap_or_else(|| {
+        concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../../shared/data/cvrplib/X/X-n1001-k43.vrp"
+        )
+        .into()
+    });
 
     let mut rng = SolverRng::seed_from_u64(seed);
-    match read_vrp(&path) {
-        Ok(VrpData {
-            coords,
-            demands,
-            capacity,
-        }) => {
-            let inst = Instance::new("x", coords, demands, capacity, Metric::RoundedEuclidean)
-                .map_err(|e| e.to_string())?;
+    match nrr_data::read_vrp(path.as_ref()) {
+        Ok(inst) => {
             let subs: Vec<Instance> = (0..sgs)
                 .map(|_| knn_subinstance(&inst, SG_SIZE, &mut rng))
                 .collect();

@@ -12,7 +12,7 @@ use nrr_heuristics::{
 };
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 const X_DIR: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -20,59 +20,19 @@ const X_DIR: &str = concat!(
 );
 const X_INSTANCES: [&str; 3] = ["X-n101-k25", "X-n502-k39", "X-n1001-k43"];
 
-/// Minimal reader for the EUC_2D CVRPLIB X format (test-only; nrr-data has the real one).
-fn read_x(path: &Path) -> Instance {
-    let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{path:?}: {e}"));
-    let (mut dimension, mut capacity) = (0usize, 0u32);
-    let mut coords = Vec::new();
-    let mut demands = Vec::new();
-    let mut section = "";
-    for line in text.lines() {
-        let line = line.trim();
-        if let Some((key, value)) = line.split_once(':') {
-            match key.trim() {
-                "DIMENSION" => dimension = value.trim().parse().unwrap(),
-                "CAPACITY" => capacity = value.trim().parse().unwrap(),
-                _ => {}
-            }
-            continue;
-        }
-        match line {
-            "NODE_COORD_SECTION" | "DEMAND_SECTION" | "DEPOT_SECTION" | "EOF" => {
-                section = line;
-                continue;
-            }
-            _ => {}
-        }
-        let fields: Vec<f64> = line
-            .split_whitespace()
-            .map(|f| f.parse().unwrap())
-            .collect();
-        match section {
-            "NODE_COORD_SECTION" if fields.len() == 3 => {
-                coords.push(Point2::new(fields[1], fields[2]))
-            }
-            "DEMAND_SECTION" if fields.len() == 2 => demands.push(fields[1] as u32),
-            _ => {}
-        }
-    }
-    assert_eq!(coords.len(), dimension);
-    let name = path.file_stem().unwrap().to_string_lossy().into_owned();
-    Instance::new(name, coords, demands, capacity, Metric::RoundedEuclidean).unwrap()
+fn x_path(name: &str) -> PathBuf {
+    PathBuf::from(X_DIR).join(format!("{name}.vrp"))
 }
 
 fn bks(name: &str) -> f64 {
-    let text = std::fs::read_to_string(PathBuf::from(X_DIR).join("bks.csv")).unwrap();
-    text.lines()
-        .find_map(|l| {
-            let mut f = l.split(',');
-            (f.next() == Some(name)).then(|| f.nth(2).unwrap().parse().unwrap())
-        })
+    nrr_data::find_bks(&x_path(name))
+        .unwrap()
         .unwrap_or_else(|| panic!("no BKS for {name}"))
+        .cost
 }
 
 fn x_problem(name: &str) -> Problem {
-    Problem::new(read_x(&PathBuf::from(X_DIR).join(format!("{name}.vrp"))))
+    Problem::new(nrr_data::read_vrp(&x_path(name)).unwrap())
 }
 
 /// Every SG names existing tours (sorted, unique) and counts their customers.
