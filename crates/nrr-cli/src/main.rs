@@ -2,7 +2,9 @@
 
 use clap::{Parser, Subcommand};
 
+mod bench;
 mod generate;
+mod plot;
 mod solve;
 
 /// Neural Ruin Recreate: a CVRP solver for 100 to 30,000 customers.
@@ -19,6 +21,10 @@ enum Command {
     Generate(generate::Args),
     /// Solve one CVRPLIB instance and report cost, gap to BKS and iterations.
     Solve(solve::Args),
+    /// Run the paper's evaluation protocol: instances × methods × seeds, AUSC, gap tables.
+    Bench(bench::Args),
+    /// Draw SVG pictures: a solution's routes, run trajectories, per-instance gaps.
+    Plot(plot::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -26,6 +32,8 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Generate(args) => generate::run(args),
         Command::Solve(args) => solve::run(args),
+        Command::Bench(args) => bench::run(args),
+        Command::Plot(args) => plot::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

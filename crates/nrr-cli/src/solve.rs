@@ -3,12 +3,14 @@
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
 use nrr_core::{Event, Observer, Problem, RunResult, Stop};
-use nrr_heuristics::methods::{Method, solve};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
+
+mod neural;
+use neural::{NeuralArgs, SolveMethod, solve};
 
 /// Arguments of `nrr solve`.
 #[derive(clap::Args, Debug)]
@@ -24,9 +26,11 @@ pub struct Args {
     /// Seed of the random number generator.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Method: savings, sweep, rr or nrr-heuristic.
+    /// Method: savings, sweep, rr, nrr-heuristic or nrr (POMO recreate).
     #[arg(long, default_value = "nrr-heuristic")]
-    method: Method,
+    method: SolveMethod,
+    #[command(flatten)]
+    neural: NeuralArgs,
     /// Write the best solution as a CVRPLIB `.sol` file.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -109,6 +113,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let observers: Vec<Box<dyn Observer>> = vec![Box::new(ProgressObserver { bar: bar.clone() })];
     let result = solve(
         args.method,
+        &args.neural,
         &problem,
         Stop::any(rules),
         args.seed,

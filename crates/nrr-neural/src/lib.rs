@@ -1,6 +1,37 @@
-//! `nrr-neural`: learned strategies for the `nrr-core` engine.
+//! `nrr-neural`: learned strategies for the `nrr-core` engine, run through ONNX.
 //!
-//! This crate will hold the POMO recreate and the GNN scorer running ONNX models through the
-//! `ort` crate (issue 5). The models are trained and exported by `training/` into `models/`;
-//! the Rust side is not written yet, so the crate is empty for now.
+//! - [`PomoModel`] loads a POMO CVRP policy exported by `training/export.py` (an encoder graph,
+//!   a decoder-step graph and their JSON metadata, e.g. `models/pomo-n50.*`) and checks its
+//!   interface;
+//! - [`PomoRecreate`] implements [`nrr_core::Recreate`] with that model: every ruined
+//!   sub-graph is mapped into the unit square, decoded by greedy multi-start (or sampled)
+//!   rollouts, optionally on its 8 symmetric copies, and the cheapest rollout under the real
+//!   metric replaces the sub-graph's tours when it is cheaper;
+//! - [`methods`] assembles the paper's `nrr` configuration around it.
+//!
+//! Inference runs through the `ort` crate on one of two backends chosen at run time
+//! ([`Backend`]): `tract` (pure Rust, the default, nothing installed) or Microsoft's ONNX
+//! Runtime loaded from the PyPI wheel's `libonnxruntime.so.1.31.1` (faster, ~3–4× here).
+//!
+//! ```no_run
+//! use nrr_neural::{Backend, PomoModel, PomoRecreate};
+//! let model = PomoModel::load("models/pomo-n50", &Backend::Tract)?;
+//! let recreate = PomoRecreate::new(model).with_starts(100).with_augmentation(false);
+//! # Ok::<(), nrr_neural::NeuralError>(())
+//! ```
 #![deny(missing_docs)]
+
+mod backend;
+mod error;
+pub mod methods;
+mod model;
+mod recreate;
+mod rollout;
+
+pub use backend::{Backend, BackendKind, ORT_DYLIB_ENV, active_backend};
+pub use error::{NeuralError, Result};
+pub use model::{
+    DECODER_INPUTS, DECODER_OUTPUTS, ENCODER_INPUTS, ENCODER_OUTPUTS, ModelInfo, PomoModel,
+};
+pub use recreate::{PomoRecreate, augment8, to_frame, tour_to_solution};
+pub use rollout::{Decoding, FrameInstance, RolloutStats, Tour};

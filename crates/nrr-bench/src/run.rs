@@ -1,0 +1,264 @@
+//! One benchmark run as a child process of the `nrr` binary: the command line, reading back
+//! its JSON summary and trajectory, and turning them into a [`RunRecord`].
+
+use crate::ausc::{PAPER_GRID_STEP, ausc, ausc_exact};
+use crate::error::BenchError;
+use crate::process::{ChildOutcome, run_child};
+use crate::record::{BenchInstance, Job, RunRecord, SavingsRef, parse_trajectory_csv};
+use nrr_core::TrajectoryPoint;
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+use std::time::Duration;
+
+/// The fields of `nrr solve --json` that the benchmark reads.
+#[derive(Debug, Clone, PartialEq, Deserialize)]
+pub struct SolveJson {
+    /// Number of customers.
+    pub customers: usize,
+    /// Method name.
+    pub method: String,
+    /// Seed.
+    pub seed: u64,
+    /// Final cost.
+    pub cost: f64,
+    /// Number of routes.
+    pub routes: usize,
+    /// Iterations of the loop.
+    pub iterations: u64,
+    /// Seconds of the engine run.
+    pub seconds: f64,
+    /// Best known cost, if `nrr solve` found one.
+    pub bks: Option<f64>,
+    /// Whether Ctrl-C stopped the run.
+    pub interrupted: bool,
+    /// Seconds from the start of `nrr solve` to the start of its engine (reading the file,
+    /// neighbour lists), if the binary reports it; 0 otherwise, and the trajectory keeps the
+    /// engine's clock.
+    #[serde(default)]
+    pub setup_seconds: f64,
+}
+
+/// Extra seconds a child may run past its budget before it is killed: the larger of 60 s and
+/// the budget itself (the budget is checked between iterations, so one long iteration may
+/// overrun it a little; this only catches runs that hang).
+pub fn grace(budget_s: f64) -> Duration {
+    Duration::from_secs_f64(budget_s.max(60.0))
+}
+
+/// Runs `nrr solve` through the binary at `exe` (normally `std::env::current_exe()`).
+#[derive(Debug, Clone)]
+pub struct Solver {
+    exe: PathBuf,
+    extra: Vec<String>,
+}
+
+impl Solver {
+    /// A solver that starts `exe` as `exe solve ...`.
+    pub fn new(exe: impl Into<PathBuf>) -> Self {
+        Self {
+            exe: exe.into(),
+            extra: Vec::new(),
+        }
+    }
+
+    /// Arguments appended to every `solve` command line of a run (e.g. `--model PATH` for a
+    /// method that needs one). They are not part of the resume key.
+    pub fn with_extra_args(mut self, args: Vec<String>) -> Self {
+        self.extra = args;
+        self
+    }
+
+    /// The command line of one run: `solve FILE --method M --seed S --time T --json
+    /// --trajectory TRAJECTORY`.
+    pub fn solve_command(&self, job: &Job, trajectory: &Path) -> Command {
+        let mut c = Command::new(&self.exe);
+        c.arg("solve")
+            .arg(&job.instance.path)
+            .args(["--method", &job.method])
+            .args(["--seed", &job.seed.to_string()])
+            .args(["--time", &job.budget_s.to_string()])
+            .arg("--json")
+            .arg("--trajectory")
+            .arg(trajectory)
+            .args(&self.extra);
+        c
+    }
+
+    fn run_json(
+        &self,
+        command: Command,
+        limit: Duration,
+    ) -> Result<(SolveJson, ChildOutcome), BenchError> {
+        let what = format!("{command:?}");
+        let outcome = run_child(command, limit)?;
+        if !outcome.success() {
+            let stderr = String::from_utf8_lossy(&outcome.stderr);
+            return Err(BenchError::Process(format!(
+                "{what} {}: {}",
+                outcome.describe(),
+                stderr.trim()
+            )));
+        }
+        let json: SolveJson = serde_json::from_slice(&outcome.stdout).map_err(|e| {
+            BenchError::Process(format!(
+                "{what} printed no JSON summary ({e}): {:?}",
+                String::from_utf8_lossy(&outcome.stdout)
+            ))
+        })?;
+        if json.interrupted {
+            return Err(BenchError::Process(format!("{what} was interrupted")));
+        }
+        Ok((json, outcome))
+    }
+
+    /// Runs one job, writing its trajectory to a file in `tmp_dir` (removed afterwards), and
+    /// returns its record. `savings_cost` is the instance's savings cost (the AUSC cap base).
+    pub fn run(
+        &self,
+        job: &Job,
+        savings_cost: f64,
+        tmp_dir: &Path,
+    ) -> Result<RunRecord, BenchError> {
+        let key = job.key();
+        let trajectory = tmp_dir.join(format!(
+            "{}--{}--{}--s{}--{}ms.csv",
+            key.dataset, key.instance, key.method, key.seed, key.budget_ms
+        ));
+        let command = self.solve_command(job, &trajectory);
+        let result = self.run_json(
+            command,
+            Duration::from_secs_f64(job.budget_s) + grace(job.budget_s),
+        );
+        let text = std::fs::read_to_string(&trajectory);
+        let _ = std::fs::remove_file(&trajectory);
+        let (json, outcome) = result?;
+        let text = text.map_err(|e| BenchError::io(&trajectory, e))?;
+        let points = parse_trajectory_csv(&text, &trajectory)?;
+        Ok(make_record(job, &json, &points, savings_cost, &outcome))
+    }
+
+    /// Runs the savings construction on `instance` once (seed 1) for its cost.
+    pub fn savings(&self, instance: &BenchInstance) -> Result<SavingsRef, BenchError> {
+        let mut c = Command::new(&self.exe);
+        c.arg("solve").arg(&instance.path).args([
+            "--method", "savings", "--seed", "1", "--time", "86400", "--json",
+        ]);
+        let (json, outcome) = self.run_json(c, Duration::from_secs(3600))?;
+        Ok(SavingsRef {
+            dataset: instance.dataset.clone(),
+            instance: instance.name.clone(),
+            n: json.customers,
+            cost: json.cost,
+            wall_s: outcome.wall_s,
+        })
+    }
+}
+
+/// Builds the record of a finished run: the trajectory shifted by the reported setup time (so
+/// that its clock starts with `nrr solve`, like the budget, when the binary reports it), the
+/// AUSC in both conventions, the gap to the BKS and the child's usage.
+pub fn make_record(
+    job: &Job,
+    json: &SolveJson,
+    points: &[TrajectoryPoint],
+    savings_cost: f64,
+    outcome: &ChildOutcome,
+) -> RunRecord {
+    let trajectory: Vec<TrajectoryPoint> = points
+        .iter()
+        .map(|p| TrajectoryPoint {
+            seconds: p.seconds + json.setup_seconds,
+            best_cost: p.best_cost,
+        })
+        .collect();
+    let bks = job.instance.bks.or(json.bks);
+    RunRecord {
+        instance: job.instance.name.clone(),
+        dataset: job.instance.dataset.clone(),
+        path: job.instance.path.clone(),
+        n: job.instance.n,
+        method: job.method.clone(),
+        seed: job.seed,
+        budget_s: job.budget_s,
+        cost: json.cost,
+        routes: json.routes,
+        bks,
+        gap_percent: bks.map(|b| 100.0 * (json.cost - b) / b),
+        savings_cost,
+        ausc: ausc(&trajectory, savings_cost, job.budget_s, PAPER_GRID_STEP),
+        ausc_exact: ausc_exact(&trajectory, savings_cost, job.budget_s),
+        time_to_first_s: trajectory.first().map(|p| p.seconds),
+        setup_s: json.setup_seconds,
+        solve_s: json.seconds,
+        wall_s: outcome.wall_s,
+        cpu_s: outcome.cpu_s,
+        iterations: json.iterations,
+        peak_rss_kib: outcome.peak_rss_kib,
+        maxrss_kib: outcome.maxrss_kib,
+        trajectory,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn record_shifts_the_trajectory_and_computes_gap_and_ausc() {
+        let job = Job {
+            instance: BenchInstance {
+                path: "X/a.vrp".into(),
+                name: "a".into(),
+                dataset: "X".into(),
+                n: 10,
+                bks: Some(90.0),
+            },
+            method: "rr".into(),
+            seed: 3,
+            budget_s: 2.0,
+        };
+        let json: SolveJson = serde_json::from_str(
+            r#"{"instance":"a","customers":10,"method":"rr","seed":3,"cost":99.0,"routes":2,
+                "initial_cost":110.0,"iterations":7,"seconds":1.9,"iterations_per_second":3.7,
+                "bks":90.0,"gap_percent":10.0,"interrupted":false,"solution_file":null,
+                "setup_seconds":0.5}"#,
+        )
+        .unwrap();
+        let points = [
+            TrajectoryPoint {
+                seconds: 0.0,
+                best_cost: 110.0,
+            },
+            TrajectoryPoint {
+                seconds: 0.5,
+                best_cost: 99.0,
+            },
+        ];
+        let outcome = ChildOutcome {
+            exit_code: Some(0),
+            signal: None,
+            timed_out: false,
+            stdout: vec![],
+            stderr: vec![],
+            wall_s: 2.1,
+            cpu_s: Some(3.0),
+            peak_rss_kib: Some(4096),
+            maxrss_kib: Some(8192),
+        };
+        let r = make_record(&job, &json, &points, 100.0, &outcome);
+        assert_eq!(r.trajectory[0].seconds, 0.5);
+        assert_eq!(r.trajectory[1].seconds, 1.0);
+        assert_eq!(r.time_to_first_s, Some(0.5));
+        assert!((r.gap_percent.unwrap() - 10.0).abs() < 1e-12);
+        // Cap 110 until 1 s, then 99: (220 − 110 − 99) / 220 = 0.05. On the 0.5 s grid the
+        // cell [0.5, 1] ramps from 110 to 99: (220 − 55 − 52.25 − 99) / 220 = 0.0625.
+        assert!((r.ausc_exact - 0.05).abs() < 1e-12);
+        assert!((r.ausc - 0.0625).abs() < 1e-12);
+        assert_eq!(
+            (r.iterations, r.peak_rss_kib, r.wall_s),
+            (7, Some(4096), 2.1)
+        );
+        assert_eq!(r.key(), job.key());
+    }
+}

@@ -1,0 +1,98 @@
+//! The methods of `nrr solve`: the heuristic ones of `nrr_heuristics::methods` plus `nrr`,
+//! which needs a POMO model (`nrr-neural`) and so cannot live in that crate.
+
+use anyhow::Context;
+use nrr_core::{Observer, Problem, RunResult, Stop};
+use nrr_heuristics::methods::{self, Method};
+use nrr_neural::{BackendKind, PomoModel, PomoRecreate};
+use std::fmt;
+use std::path::PathBuf;
+use std::str::FromStr;
+
+/// A method name accepted by `nrr solve --method`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SolveMethod {
+    /// A method of `nrr_heuristics::methods`.
+    Heuristic(Method),
+    /// The paper's NRR: savings, sweep SGs, POMO recreate, disjoint selection, SA.
+    Nrr,
+}
+
+impl FromStr for SolveMethod {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        if s == "nrr" {
+            return Ok(SolveMethod::Nrr);
+        }
+        s.parse().map(SolveMethod::Heuristic).map_err(|_| {
+            let names: Vec<&str> = Method::ALL.iter().map(|m| m.name()).collect();
+            format!(
+                "unknown method {s:?}; expected one of {}, nrr",
+                names.join(", ")
+            )
+        })
+    }
+}
+
+impl fmt::Display for SolveMethod {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            SolveMethod::Heuristic(m) => m.fmt(f),
+            SolveMethod::Nrr => f.write_str("nrr"),
+        }
+    }
+}
+
+/// The options of the neural method (ignored by the others).
+#[derive(clap::Args, Debug)]
+pub struct NeuralArgs {
+    /// POMO model for `--method nrr`: path prefix of `<prefix>.json` and its two ONNX graphs
+    /// [default: the repository's models/pomo-n50]
+    #[arg(long)]
+    model: Option<PathBuf>,
+    /// Inference backend of `--method nrr`: tract (built in) or onnxruntime.
+    #[arg(long, default_value = "tract")]
+    backend: BackendKind,
+    /// ONNX Runtime library for `--backend onnxruntime` (libonnxruntime.so.1.31.1 from the
+    /// PyPI wheel onnxruntime==1.31.1) [default: $ORT_DYLIB_PATH]
+    #[arg(long)]
+    ort_lib: Option<PathBuf>,
+}
+
+/// The shipped model: `models/pomo-n50` of the repository this binary was built from, else
+/// `./models/pomo-n50`.
+fn default_model() -> PathBuf {
+    let repo = PathBuf::from(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../models/pomo-n50"
+    ));
+    if repo.with_extension("json").is_file() {
+        repo
+    } else {
+        PathBuf::from("models/pomo-n50")
+    }
+}
+
+/// Runs `method` on `problem` until `stop` and returns the validated best solution.
+pub fn solve<'a>(
+    method: SolveMethod,
+    neural: &NeuralArgs,
+    problem: &'a Problem,
+    stop: Stop,
+    seed: u64,
+    observers: Vec<Box<dyn Observer + 'a>>,
+) -> anyhow::Result<RunResult> {
+    let SolveMethod::Heuristic(method) = method else {
+        let path = neural.model.clone().unwrap_or_else(default_model);
+        let backend = neural.backend.resolve(neural.ort_lib.as_deref())?;
+        let model = PomoModel::load(&path, &backend)
+            .with_context(|| format!("loading the POMO model {}", path.display()))?;
+        let mut engine = nrr_neural::methods::engine(problem, PomoRecreate::new(model));
+        for o in observers {
+            engine = engine.add_observer(o);
+        }
+        return Ok(engine.with_stop(stop).with_seed(seed).run()?);
+    };
+    Ok(methods::solve(method, problem, stop, seed, observers)?)
+}

@@ -1,0 +1,228 @@
+//! `nrr bench` and `nrr plot` end to end: a tiny benchmark, its records and summary, a rerun
+//! that runs nothing, the three plots, and bad arguments.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn nrr() -> Command {
+    Command::new(env!("CARGO_BIN_EXE_nrr"))
+}
+
+fn shipped(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data")
+        .join(name)
+}
+
+fn ok(output: &Output) {
+    assert!(
+        output.status.success(),
+        "status {:?}\nstdout: {}\nstderr: {}",
+        output.status,
+        String::from_utf8_lossy(&output.stdout),
+        String::from_utf8_lossy(&output.stderr)
+    );
+}
+
+fn failure(output: &Output) -> String {
+    assert!(!output.status.success(), "expected a failure");
+    String::from_utf8_lossy(&output.stderr).into_owned()
+}
+
+fn bench(out: &Path) -> Output {
+    nrr()
+        .arg("bench")
+        .arg("--instances")
+        .arg(shipped("A-n32-k5.vrp"))
+        .arg(shipped("X-n101-k25.vrp"))
+        .args(["--methods", "savings,nrr-heuristic", "--seeds", "1,2"])
+        .args(["--budget", "1", "--out"])
+        .arg(out)
+        .output()
+        .unwrap()
+}
+
+fn lines(path: &Path) -> Vec<serde_json::Value> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect()
+}
+
+#[test]
+fn bench_records_summarises_resumes_and_plots() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("results");
+    let first = bench(&out);
+    ok(&first);
+
+    let runs = lines(&out.join("runs.jsonl"));
+    assert_eq!(runs.len(), 8, "2 instances × 2 methods × 2 seeds");
+    for r in &runs {
+        assert_eq!(r["dataset"], "data");
+        assert_eq!(r["budget_s"], 1.0);
+        let cost = r["cost"].as_f64().unwrap();
+        let bks = r["bks"].as_f64().unwrap();
+        assert!(cost >= bks);
+        assert!(r["gap_percent"].as_f64().unwrap() >= 0.0);
+        let ausc = r["ausc"].as_f64().unwrap();
+        let savings = r["savings_cost"].as_f64().unwrap();
+        assert!(cost <= savings, "{r}");
+        assert!(ausc > 0.0 && ausc < 1.0, "{r}");
+        assert!(r["time_to_first_s"].as_f64().unwrap() >= 0.0);
+        assert!(r["peak_rss_kib"].as_u64().unwrap() > 0);
+        let traj = r["trajectory"].as_array().unwrap();
+        assert!(!traj.is_empty());
+        if r["method"] == "savings" {
+            // Constant at the savings cost from (almost) the start: the exact AUSC is just
+            // below 1 − 1/1.1; on the paper's 0.5 s grid the first cell ramps down from the
+            // cap, which costs a quarter of the area over a 1 s budget.
+            assert_eq!(cost, savings);
+            let exact = r["ausc_exact"].as_f64().unwrap();
+            let full = 1.0 - 1.0 / 1.1;
+            assert!(exact > 0.07 && exact <= full + 1e-9, "{exact}");
+            assert!((ausc - 0.75 * full).abs() < 1e-9, "{ausc}");
+            assert_eq!(r["iterations"], 0);
+        } else {
+            assert!(r["iterations"].as_u64().unwrap() >= 1);
+        }
+    }
+    let savings = lines(&out.join("savings.jsonl"));
+    assert_eq!(savings.len(), 2);
+
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(md.contains("## Table 1: cost and gap"), "{md}");
+    assert!(md.contains("## Table 2: AUSC"), "{md}");
+    assert!(md.contains("| data | savings | 2 | 2 |"), "{md}");
+    assert!(md.contains("| data | nrr-heuristic | 2 | 2 |"), "{md}");
+    assert!(
+        md.contains("| data | X-n101-k25 | 100 | 1 | 27591 |"),
+        "{md}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"], 8);
+    assert_eq!(summary["groups"].as_array().unwrap().len(), 2);
+    assert!(String::from_utf8_lossy(&first.stdout).contains("Table 1"));
+
+    // Rerunning runs nothing and leaves the records as they were.
+    let before = std::fs::read(out.join("runs.jsonl")).unwrap();
+    let again = bench(&out);
+    ok(&again);
+    assert!(
+        String::from_utf8_lossy(&again.stderr).contains("8 already in"),
+        "{}",
+        String::from_utf8_lossy(&again.stderr)
+    );
+    assert!(String::from_utf8_lossy(&again.stderr).contains(", 0 to run"));
+    assert_eq!(std::fs::read(out.join("runs.jsonl")).unwrap(), before);
+    assert_eq!(lines(&out.join("savings.jsonl")).len(), 2);
+    assert!(
+        std::fs::read_dir(&out).unwrap().all(|e| !e
+            .unwrap()
+            .file_name()
+            .to_string_lossy()
+            .starts_with(".runs-")),
+        "the temporary folder is removed"
+    );
+
+    // The three plots.
+    let svg = |name: &str| dir.path().join(name);
+    let plots: [Vec<std::ffi::OsString>; 3] = [
+        vec![
+            "solution".into(),
+            shipped("X-n101-k25.vrp").into(),
+            shipped("X-n101-k25.sol").into(),
+            "--out".into(),
+            svg("routes.svg").into(),
+        ],
+        vec![
+            "trajectories".into(),
+            out.clone().into(),
+            "--instance".into(),
+            "X-n101-k25".into(),
+            "--out".into(),
+            svg("traj.svg").into(),
+        ],
+        vec![
+            "gaps".into(),
+            out.clone().into(),
+            "--out".into(),
+            svg("gaps.svg").into(),
+        ],
+    ];
+    for args in plots {
+        ok(&nrr().arg("plot").args(&args).output().unwrap());
+    }
+    for name in ["routes.svg", "traj.svg", "gaps.svg"] {
+        let text = std::fs::read_to_string(svg(name)).unwrap();
+        assert!(text.starts_with("<svg"), "{name}");
+        assert!(text.len() > 1000, "{name}: {} bytes", text.len());
+    }
+    let traj = std::fs::read_to_string(svg("traj.svg")).unwrap();
+    assert!(traj.contains("1.1 × savings"));
+    assert!(traj.contains("nrr-heuristic (seeds 1, 2)"));
+    let gaps = std::fs::read_to_string(svg("gaps.svg")).unwrap();
+    assert!(gaps.contains("A-n32-k5") && gaps.contains("X-n101-k25"));
+}
+
+#[test]
+fn bad_arguments_fail_before_running_anything() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let vrp = shipped("A-n32-k5.vrp");
+    let run = |extra: &[&str], instances: &[&Path]| {
+        let mut c = nrr();
+        c.arg("bench").arg("--instances").args(instances);
+        if !extra.contains(&"--budget") {
+            c.args(["--budget", "1"]);
+        }
+        c.args(["--seeds", "1", "--out"]).arg(&out).args(extra);
+        c.output().unwrap()
+    };
+    let err = failure(&run(&["--methods", "savings,bogus"], &[&vrp]));
+    assert!(err.contains("unknown method \"bogus\""), "{err}");
+
+    let empty = dir.path().join("empty");
+    std::fs::create_dir(&empty).unwrap();
+    let err = failure(&run(&[], &[&empty]));
+    assert!(err.contains("has no .vrp files"), "{err}");
+
+    let missing = dir.path().join("missing.vrp");
+    let err = failure(&run(&[], &[&missing]));
+    assert!(
+        err.contains("missing.vrp") && err.contains("no such"),
+        "{err}"
+    );
+
+    let broken = dir.path().join("broken.vrp");
+    std::fs::write(&broken, "NAME : broken\nTYPE : CVRP\nDIMENSION : oops\n").unwrap();
+    let err = failure(&run(&[], &[&broken]));
+    assert!(
+        err.contains("reading the instance") && err.contains("broken.vrp"),
+        "{err}"
+    );
+
+    let err = failure(&run(&["--min-n", "1000"], &[&vrp]));
+    assert!(err.contains("no instance left"), "{err}");
+
+    let err = failure(&run(&["--budget", "0"], &[&vrp]));
+    assert!(
+        err.contains("neither `paper` nor a positive number"),
+        "{err}"
+    );
+
+    assert!(!out.exists(), "nothing was written");
+
+    let err = failure(
+        &nrr()
+            .args(["plot", "gaps"])
+            .arg(dir.path())
+            .arg("--out")
+            .arg(dir.path().join("g.svg"))
+            .output()
+            .unwrap(),
+    );
+    assert!(err.contains("summary.json"), "{err}");
+}

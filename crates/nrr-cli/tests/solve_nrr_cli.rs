@@ -1,0 +1,57 @@
+//! `nrr solve --method nrr`: the POMO method end to end on the shipped model.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+fn shipped(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data")
+        .join(name)
+}
+
+fn solve_nrr(extra: &[&str]) -> serde_json::Value {
+    let vrp = shipped("A-n32-k5.vrp");
+    let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
+        .args(["solve", vrp.to_str().unwrap(), "--method", "nrr"])
+        .args(["--time", "60", "--iterations", "3", "--json"])
+        .args(extra)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+}
+
+#[test]
+fn nrr_runs_with_the_default_model_on_tract() {
+    let s = solve_nrr(&[]);
+    assert_eq!(s["method"], "nrr");
+    assert_eq!(s["iterations"], 3);
+    assert!(s["cost"].as_f64().unwrap() <= s["initial_cost"].as_f64().unwrap());
+}
+
+#[test]
+fn nrr_runs_on_onnxruntime_when_the_library_is_known() {
+    if std::env::var_os("ORT_DYLIB_PATH").is_none() {
+        eprintln!("SKIPPED: ORT_DYLIB_PATH is not set");
+        return;
+    }
+    let s = solve_nrr(&["--backend", "onnxruntime"]);
+    assert_eq!(s["iterations"], 3);
+}
+
+#[test]
+fn a_missing_model_is_a_clear_error() {
+    let vrp = shipped("A-n32-k5.vrp");
+    let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
+        .args(["solve", vrp.to_str().unwrap(), "--method", "nrr"])
+        .args(["--model", "/nonexistent/pomo-x", "--iterations", "1"])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent/pomo-x.json"), "{err}");
+}

@@ -1,0 +1,83 @@
+//! POMO greedy multi-start (and ×8 augmentation) against Clarke–Wright savings on generated
+//! instances solved whole, the issue's validation protocol in Rust.
+//!
+//! ```text
+//! cargo run --release -p nrr-neural --example pomo_vs_savings -- \
+//!     [--n 50] [--count 200] [--dist mixed|uniform] [--seed 12345] [--backend tract|onnxruntime]
+//! ```
+//! Costs are on the generator's integer grid (`[0, 100000]²`, rounded distances).
+
+use nrr_core::{
+    InitialSolution, Problem, SolverRng, SubGraph, SubProblem, TourId, WorkingSolution,
+};
+use nrr_data::{Distribution, GeneratorConfig, generate};
+use nrr_heuristics::Savings;
+use nrr_neural::{BackendKind, PomoModel, PomoRecreate};
+use rand::SeedableRng;
+use std::path::PathBuf;
+use std::time::Instant;
+
+fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../..");
+    let (mut n, mut count, mut seed) = (50usize, 200u64, 12345u64);
+    let (mut dist, mut backend, mut ort_lib) = (Distribution::Mixed, BackendKind::Tract, None);
+    let mut model_path = root.join("models/pomo-n50");
+    let mut args = std::env::args().skip(1);
+    while let Some(a) = args.next() {
+        let mut value = || args.next().ok_or(format!("{a} needs a value"));
+        match a.as_str() {
+            "--n" => n = value()?.parse()?,
+            "--count" => count = value()?.parse()?,
+            "--seed" => seed = value()?.parse()?,
+            "--dist" => {
+                dist = match value()?.as_str() {
+                    "uniform" => Distribution::Uniform,
+                    _ => Distribution::Mixed,
+                }
+            }
+            "--backend" => backend = value()?.parse()?,
+            "--ort-lib" => ort_lib = Some(PathBuf::from(value()?)),
+            "--model" => model_path = PathBuf::from(value()?),
+            other => return Err(format!("unknown argument {other}").into()),
+        }
+    }
+    let backend = backend.resolve(ort_lib.as_deref())?;
+    let config = GeneratorConfig::new(dist, n, seed);
+    let mut rng = SolverRng::seed_from_u64(1);
+    let mut batch = Vec::new();
+    for i in 0..count {
+        let problem = Problem::new(generate(&config, i)?.instance);
+        let init = Savings::default().initial(&problem, &mut rng)?;
+        let state = WorkingSolution::from_solution(problem.instance(), &init);
+        let all: Vec<TourId> = (0..state.tours().len()).collect();
+        batch.push(SubProblem::new(
+            &problem,
+            &state,
+            &SubGraph::new(&state, all),
+        ));
+    }
+    let savings: f64 = batch.iter().map(|s| s.current_cost()).sum::<f64>() / count as f64;
+    println!(
+        "{count} {} instances, n = {n}: savings {savings:.1}",
+        dist.as_str()
+    );
+    for aug in [false, true] {
+        let model = PomoModel::load(&model_path, &backend)?;
+        let mut pomo = PomoRecreate::new(model).with_augmentation(aug);
+        let t = Instant::now();
+        let mut total = 0.0;
+        for chunk in batch.chunks(16) {
+            for (sub, best) in chunk.iter().zip(pomo.best_rollouts(chunk, None, &mut rng)?) {
+                total += best.map_or(sub.current_cost(), |b| b.1);
+            }
+        }
+        let mean = total / count as f64;
+        println!(
+            "POMO greedy multi-start{}: {mean:.1} ({:+.2} % vs savings) in {:.1} s",
+            if aug { " x8 aug" } else { "" },
+            100.0 * (savings - mean) / savings,
+            t.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
