@@ -64,7 +64,8 @@ pub struct RunRecord {
     pub cpu_s: Option<f64>,
     /// Iterations of the ruin-recreate loop (0 for construction methods).
     pub iterations: u64,
-    /// Peak resident memory of the child process in KiB: its `VmHWM` sampled every 20 ms
+    /// Peak resident memory of the child process in KiB: the larger of the `VmHWM` that
+    /// `nrr solve --json` reports at its end and the one sampled every 20 ms while it ran
     /// (Linux; see [`crate::ChildOutcome::peak_rss_kib`]).
     pub peak_rss_kib: Option<u64>,
     /// `ru_maxrss` of the child in KiB from `wait4`: an upper bound that includes the

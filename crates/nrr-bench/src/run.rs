@@ -37,6 +37,9 @@ pub struct SolveJson {
     /// engine's clock.
     #[serde(default)]
     pub setup_seconds: f64,
+    /// The process's own peak resident memory in KiB (`VmHWM` at its end), if reported.
+    #[serde(default)]
+    pub peak_rss_kib: Option<u64>,
 }
 
 /// Extra seconds a child may run past its budget before it is killed: the larger of 60 s and
@@ -194,7 +197,7 @@ pub fn make_record(
         wall_s: outcome.wall_s,
         cpu_s: outcome.cpu_s,
         iterations: json.iterations,
-        peak_rss_kib: outcome.peak_rss_kib,
+        peak_rss_kib: json.peak_rss_kib.max(outcome.peak_rss_kib),
         maxrss_kib: outcome.maxrss_kib,
         trajectory,
     }

@@ -328,10 +328,10 @@ pub fn markdown(summary: &Summary) -> String {
         );
     }
 
-    md.push_str("\n## Per instance\n\nMean cost over seeds (mean gap %); * = no BKS, gap to the best found.\n\n");
+    md.push_str("\n## Per instance\n\nMean cost over seeds (mean gap %); * = no BKS, gap to the best found. AUSC cap: 1.1 × the savings reference cost.\n\n");
     let _ = write!(
         md,
-        "| data set | instance | n | budget (s) | BKS | savings |"
+        "| data set | instance | n | budget (s) | BKS | savings reference |"
     );
     for m in &summary.methods {
         let _ = write!(md, " {m} |");

@@ -59,6 +59,11 @@ struct Summary<'a> {
     gap_percent: Option<f64>,
     interrupted: bool,
     solution_file: Option<&'a Path>,
+    /// Seconds from the start of the command to the start of the engine (reading the file,
+    /// neighbour lists, loading a model).
+    setup_seconds: f64,
+    /// Peak resident memory of this process in KiB (`VmHWM`, Linux only).
+    peak_rss_kib: Option<u64>,
 }
 
 /// Shows the best cost and the budget used on a terminal.
@@ -100,6 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let flag = interrupted.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
         .context("installing the Ctrl-C handler")?;
+    let setup_seconds = started.elapsed().as_secs_f64();
     let budget = Duration::from_secs_f64(args.time).saturating_sub(started.elapsed());
     let mut rules = vec![Stop::Time(budget), Stop::Interrupt(interrupted.clone())];
     rules.extend(args.iterations.map(Stop::Iterations));
@@ -127,7 +133,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.trajectory {
         write_trajectory(path, &result)?;
     }
-    let summary = summarise(&args, &problem, &result, bks.map(|b| b.cost), &interrupted);
+    let mut summary = summarise(&args, &problem, &result, bks.map(|b| b.cost), &interrupted);
+    summary.setup_seconds = setup_seconds;
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
@@ -159,7 +166,16 @@ fn summarise<'a>(
         gap_percent: bks.map(|b| 100.0 * (result.cost - b) / b),
         interrupted: interrupted.load(Ordering::Relaxed),
         solution_file: args.out.as_deref(),
+        setup_seconds: 0.0,
+        peak_rss_kib: peak_rss_kib(),
     }
+}
+
+/// This process's resident-memory high-water mark in KiB, from `/proc/self/status` (Linux).
+fn peak_rss_kib() -> Option<u64> {
+    let status = std::fs::read_to_string("/proc/self/status").ok()?;
+    let line = status.lines().find(|l| l.starts_with("VmHWM:"))?;
+    line.split_whitespace().nth(1)?.parse().ok()
 }
 
 fn print_text(s: &Summary) {

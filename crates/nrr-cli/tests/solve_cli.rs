@@ -45,6 +45,15 @@ fn writes_a_valid_solution_trajectory_and_json_summary() {
     assert_eq!(summary["iterations"], 10);
     assert_eq!(summary["bks"], 27591.0);
     assert!(summary["gap_percent"].as_f64().unwrap() >= 0.0);
+    let setup = summary["setup_seconds"].as_f64().unwrap();
+    assert!((0.0..summary["seconds"].as_f64().unwrap() + 60.0).contains(&setup));
+    if cfg!(target_os = "linux") {
+        // The instance alone takes more than a few pages; a bogus early read would give ~0.
+        assert!(
+            summary["peak_rss_kib"].as_u64().unwrap() > 1024,
+            "{summary}"
+        );
+    }
 
     let inst = nrr_data::read_vrp(&vrp).unwrap();
     let written = nrr_data::read_sol(&sol).unwrap();

@@ -58,6 +58,19 @@ pub struct NeuralArgs {
     /// PyPI wheel onnxruntime==1.31.1) [default: $ORT_DYLIB_PATH]
     #[arg(long)]
     ort_lib: Option<PathBuf>,
+    /// Customers per sub-graph for `--method nrr` (the paper's n_target).
+    #[arg(long, default_value_t = nrr_neural::methods::NRR_SG_TARGET, value_name = "N")]
+    sg_target: usize,
+    /// POMO start customers per sub-graph for `--method nrr` [default: all]
+    #[arg(long, value_name = "K")]
+    pomo_starts: Option<usize>,
+    /// Sampled instead of greedy POMO decoding for `--method nrr`: this many rollouts per
+    /// sub-graph (and per augmented copy).
+    #[arg(long, value_name = "N")]
+    pomo_samples: Option<usize>,
+    /// Also decode the 8 symmetric copies of every sub-graph (×8 work) for `--method nrr`.
+    #[arg(long)]
+    pomo_aug: bool,
 }
 
 /// The shipped model: `models/pomo-n50` of the repository this binary was built from, else
@@ -84,11 +97,23 @@ pub fn solve<'a>(
     observers: Vec<Box<dyn Observer + 'a>>,
 ) -> anyhow::Result<RunResult> {
     let SolveMethod::Heuristic(method) = method else {
+        if neural.sg_target == 0 || neural.pomo_starts == Some(0) || neural.pomo_samples == Some(0)
+        {
+            anyhow::bail!("--sg-target, --pomo-starts and --pomo-samples must be at least 1");
+        }
         let path = neural.model.clone().unwrap_or_else(default_model);
         let backend = neural.backend.resolve(neural.ort_lib.as_deref())?;
         let model = PomoModel::load(&path, &backend)
             .with_context(|| format!("loading the POMO model {}", path.display()))?;
-        let mut engine = nrr_neural::methods::engine(problem, PomoRecreate::new(model));
+        let mut recreate = PomoRecreate::new(model).with_augmentation(neural.pomo_aug);
+        if let Some(k) = neural.pomo_starts {
+            recreate = recreate.with_starts(k);
+        }
+        if let Some(n) = neural.pomo_samples {
+            recreate = recreate.sampling(n);
+        }
+        let mut engine =
+            nrr_neural::methods::engine_with_target(problem, recreate, neural.sg_target);
         for o in observers {
             engine = engine.add_observer(o);
         }
