@@ -1,17 +1,23 @@
-//! POMO greedy multi-start (and ×8 augmentation) against Clarke–Wright savings on generated
-//! instances solved whole, the issue's validation protocol in Rust.
+//! POMO greedy multi-start (and ×8 augmentation) against Clarke–Wright savings and against the
+//! SISR sub-solver of `nrr-heuristic` on generated instances solved whole: the validation
+//! protocol of the POMO issue, in Rust.
 //!
 //! ```text
-//! cargo run --release -p nrr-neural --example pomo_vs_savings -- \
-//!     [--n 50] [--count 200] [--dist mixed|uniform] [--seed 12345] [--backend tract|onnxruntime]
+//! RAYON_NUM_THREADS=1 cargo run --release -p nrr-neural --example pomo_vs_savings -- \
+//!     [--n 50] [--count 200] [--dist mixed|uniform] [--seed 12345] [--backend tract|onnxruntime] \
+//!     [--model PREFIX] [--sisr 5,20,50]
 //! ```
-//! Costs are on the generator's integer grid (`[0, 100000]²`, rounded distances).
+//! Costs are on the generator's integer grid (`[0, 100000]²`, rounded distances). `--sisr`
+//! lists SISR iteration budgets per customer; each runs from the savings solution, so its time
+//! can be set beside POMO's (run with `RAYON_NUM_THREADS=1` for a one-core comparison: the
+//! POMO backends use one thread).
 
 use nrr_core::{
-    InitialSolution, Problem, SolverRng, SubGraph, SubProblem, TourId, WorkingSolution,
+    InitialSolution, Problem, Recreate, SolverRng, SubGraph, SubProblem, TourId, WorkingSolution,
 };
 use nrr_data::{Distribution, GeneratorConfig, generate};
 use nrr_heuristics::Savings;
+use nrr_heuristics::recreate::{IterationBudget, SisrRecreate};
 use nrr_neural::{BackendKind, PomoModel, PomoRecreate};
 use rand::SeedableRng;
 use std::path::PathBuf;
@@ -22,6 +28,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let (mut n, mut count, mut seed) = (50usize, 200u64, 12345u64);
     let (mut dist, mut backend, mut ort_lib) = (Distribution::Mixed, BackendKind::Tract, None);
     let mut model_path = root.join("models/pomo-n50");
+    let mut sisr: Vec<f64> = Vec::new();
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
@@ -38,6 +45,12 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             "--backend" => backend = value()?.parse()?,
             "--ort-lib" => ort_lib = Some(PathBuf::from(value()?)),
             "--model" => model_path = PathBuf::from(value()?),
+            "--sisr" => {
+                sisr = value()?
+                    .split(',')
+                    .map(str::parse)
+                    .collect::<Result<_, _>>()?
+            }
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
@@ -75,6 +88,24 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         println!(
             "POMO greedy multi-start{}: {mean:.1} ({:+.2} % vs savings) in {:.1} s",
             if aug { " x8 aug" } else { "" },
+            100.0 * (savings - mean) / savings,
+            t.elapsed().as_secs_f64()
+        );
+    }
+    for per_customer in sisr {
+        let mut recreate =
+            SisrRecreate::new().with_iterations(IterationBudget::PerCustomer(per_customer));
+        let t = Instant::now();
+        let mut total = 0.0;
+        for chunk in batch.chunks(16) {
+            for (sub, sol) in chunk.iter().zip(recreate.recreate(chunk, None, &mut rng)?) {
+                sol.validate(sub.instance())?;
+                total += sol.cost(sub.instance());
+            }
+        }
+        let mean = total / count as f64;
+        println!(
+            "SISR {per_customer} iterations/customer from savings: {mean:.1} ({:+.2} % vs savings) in {:.1} s",
             100.0 * (savings - mean) / savings,
             t.elapsed().as_secs_f64()
         );
