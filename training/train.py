@@ -32,6 +32,7 @@ sys.path.insert(0, str(HERE))
 from nrr_train import data as D  # noqa: E402
 from nrr_train.model import PomoCVRP, evaluate, rollout  # noqa: E402
 from nrr_train.savings import savings_costs  # noqa: E402
+from nrr_train.teacher import TeacherSet, sl_loss  # noqa: E402
 
 DEFAULTS = {
     "n": 50,
@@ -49,11 +50,23 @@ DEFAULTS = {
     "val_seed": 12345,
     "seed": 1,
     "ckpt_minutes": 10.0,
+    "teacher": "",
+    "sl_perms": 8,
 }
 
 
 def peak_rss_mb() -> float:
     return resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
+
+
+def sl_step(model, opt, rng, cfg, teacher) -> dict:
+    """One supervised step: NLL of the teacher's moves (see nrr_train/teacher.py)."""
+    loss, _ = sl_loss(model, teacher, cfg["batch"], cfg["sl_perms"], rng)
+    opt.zero_grad(set_to_none=True)
+    loss.backward()
+    gnorm = torch.nn.utils.clip_grad_norm_(model.parameters(), cfg["grad_clip"])
+    opt.step()
+    return {"loss": float(loss.detach()), "cost": float("nan"), "best": float("nan"), "gnorm": float(gnorm)}
 
 
 def train_step(model, opt, rng, cfg) -> dict:
@@ -156,7 +169,7 @@ def main(argv=None):
         if not latest_path.exists():
             raise SystemExit(f"--resume: {latest_path} does not exist")
         ckpt = torch.load(latest_path, map_location="cpu", weights_only=False)
-        cfg = dict(ckpt["config"])
+        cfg = {**DEFAULTS, **dict(ckpt["config"])}  # keys added since the run started get defaults
         # only schedule-type settings may change on resume
         for k in ("epochs", "steps_per_epoch", "batch", "lr", "grad_clip", "ckpt_minutes", "mixed_share"):
             if k in overrides:
@@ -235,6 +248,14 @@ def main(argv=None):
         save_atomic(make_state(model, opt, cfg, step, epoch, rng, best, history, elapsed()), latest_path)
         log.info(f"checkpoint ({tag}) step {step} -> {latest_path}")
 
+    teacher = None
+    if cfg["teacher"]:
+        teacher = TeacherSet(cfg["teacher"])
+        if teacher.n != cfg["n"]:
+            raise SystemExit(f"--teacher has n = {teacher.n}, the run has n = {cfg['n']}")
+        gap = 100 * (teacher.savings_cost - teacher.teacher_cost).sum() / teacher.savings_cost.sum()
+        log.info(f"supervised: {len(teacher)} teacher solutions from {cfg['teacher']} ({gap:.2f}% below savings)")
+
     t_start = time.time()
 
     def elapsed() -> float:
@@ -248,7 +269,7 @@ def main(argv=None):
     total_steps = cfg["epochs"] * cfg["steps_per_epoch"]
     while step < total_steps:
         t0 = time.time()
-        st = train_step(model, opt, rng, cfg)
+        st = sl_step(model, opt, rng, cfg, teacher) if teacher else train_step(model, opt, rng, cfg)
         step += 1
         dt = time.time() - t0
         log.step_w.writerow([step, epoch, f"{st['loss']:.5f}", f"{st['cost']:.5f}", f"{st['best']:.5f}",

@@ -1,0 +1,107 @@
+"""Supervised (teacher-forced) training from heuristic solutions.
+
+The teacher file is JSON lines written by the Rust example
+``cargo run --release -p nrr-heuristics --example teacher_solutions`` (SISR solutions of
+generated instances; coordinates in the unit square, customers 1..n, routes as lists).
+
+Each teacher solution becomes ``perms`` action sequences (random route order, random direction
+per route; one random square symmetry per instance), decoded with the POMO rollout rules and
+the teacher's next node forced at every step; the loss is the mean negative log-likelihood of
+the teacher's choices (the forced first customer excluded).
+"""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import torch
+
+from .model import PomoCVRP, augment8, step_mask
+
+
+class TeacherSet:
+    """All teacher instances of one file (same n)."""
+
+    def __init__(self, path: str | Path):
+        rows = [json.loads(line) for line in Path(path).read_text().splitlines() if line.strip()]
+        if not rows:
+            raise SystemExit(f"{path}: no teacher solutions")
+        n = len(rows[0]["cust"])
+        if any(len(r["cust"]) != n for r in rows):
+            raise SystemExit(f"{path}: instances of different sizes")
+        self.n = n
+        self.depot = np.array([r["depot"] for r in rows], dtype=np.float32)
+        self.cust = np.array([r["cust"] for r in rows], dtype=np.float32)
+        self.demand = np.array([r["demand"] for r in rows], dtype=np.int64)
+        self.capacity = np.array([r["capacity"] for r in rows], dtype=np.int64)
+        self.routes = [r["routes"] for r in rows]
+        self.teacher_cost = np.array([r["cost"] for r in rows])
+        self.savings_cost = np.array([r["savings_cost"] for r in rows])
+
+    def __len__(self) -> int:
+        return len(self.routes)
+
+
+def sequences(routes: list[list[int]], perms: int, rng: np.random.Generator) -> np.ndarray:
+    """(perms, L) node sequences ``r1.., 0, r2.., 0, ...`` (L = n + #routes)."""
+    out = []
+    for _ in range(perms):
+        seq = []
+        for k in rng.permutation(len(routes)):
+            r = routes[k]
+            seq.extend(r if rng.random() < 0.5 else r[::-1])
+            seq.append(0)
+        out.append(seq)
+    return np.array(out, dtype=np.int64)
+
+
+def sl_loss(model: PomoCVRP, data: TeacherSet, batch: int, perms: int, rng: np.random.Generator):
+    """Mean NLL of the teacher's choices on a random batch; also returns the mean length."""
+    idx = rng.choice(len(data), size=batch, replace=False)
+    n = data.n
+    seqs = [sequences(data.routes[i], perms, rng) for i in idx]
+    length = max(s.shape[1] for s in seqs)
+    tgt = np.zeros((batch, perms, length), dtype=np.int64)
+    valid = np.zeros((batch, perms, length), dtype=bool)
+    for b, s in enumerate(seqs):
+        tgt[b, :, : s.shape[1]] = s
+        valid[b, :, : s.shape[1]] = True
+    tgt_t, valid_t = torch.as_tensor(tgt), torch.as_tensor(valid)
+
+    depot = torch.as_tensor(data.depot[idx])
+    cust = torch.as_tensor(data.cust[idx])
+    # one random symmetry of the unit square per instance
+    sym = torch.as_tensor(rng.integers(0, 8, size=batch))
+    ar = torch.arange(batch)
+    depot = augment8(depot).reshape(8, batch, 2)[sym, ar]
+    cust = augment8(cust).reshape(8, batch, n, 2)[sym, ar]
+    dem = torch.as_tensor(data.demand[idx])
+    cap = torch.as_tensor(data.capacity[idx])
+    dem_norm = dem.to(torch.float32) / cap[:, None].to(torch.float32)
+
+    node_emb, k, v, shk = model.encode(depot, cust, dem_norm)
+    dem_full = torch.cat([torch.zeros(batch, 1, dtype=dem.dtype), dem], dim=1)
+    bi = torch.arange(batch).unsqueeze(1).expand(batch, perms)
+    pi = torch.arange(perms).unsqueeze(0).expand(batch, perms)
+    capf = cap.to(torch.float32).unsqueeze(1)
+    visited = torch.zeros(batch, perms, n + 1, dtype=torch.bool)
+    current = tgt_t[:, :, 0]
+    visited[bi, pi, current] = True
+    rem = cap.unsqueeze(1).expand(batch, perms) - dem_full[bi, current]
+    nll = torch.zeros(())
+    count = 0
+    for t in range(1, length):
+        finished = visited[:, :, 1:].all(-1)
+        mask = step_mask(visited, rem, dem_full, current, finished)
+        logp = model.decode_step(node_emb, k, v, shk, current, rem.to(torch.float32) / capf, mask)
+        nxt = tgt_t[:, :, t]
+        ok = valid_t[:, :, t]
+        lp = logp.gather(-1, nxt.unsqueeze(-1)).squeeze(-1)
+        nll = nll - torch.where(ok, lp, torch.zeros_like(lp)).sum()
+        count += int(ok.sum())
+        rem = torch.where(nxt == 0, cap.unsqueeze(1).expand(batch, perms), rem - dem_full[bi, nxt])
+        visited[bi, pi, nxt] = True
+        current = nxt
+    return nll / max(count, 1), length
