@@ -1,0 +1,71 @@
+"""Teacher-forced supervised loss (nrr_train.teacher) on a hand-made teacher file.
+
+    cd training && .venv/bin/python -m pytest tests/test_teacher.py -q
+"""
+
+import json
+import sys
+import tempfile
+from pathlib import Path
+
+import numpy as np
+import torch
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
+from nrr_train.model import PomoCVRP  # noqa: E402
+from nrr_train.teacher import TeacherSet, sequences, sl_loss  # noqa: E402
+
+
+def _teacher_file(path: Path, count: int = 4):
+    rng = np.random.default_rng(0)
+    with path.open("w") as f:
+        for _ in range(count):
+            row = {
+                "depot": [0.5, 0.5],
+                "cust": rng.random((6, 2)).round(5).tolist(),
+                "demand": [3, 2, 4, 1, 5, 2],
+                "capacity": 8,
+                # loads 7, 6, 4: feasible for capacity 8
+                "routes": [[1, 3], [2, 5], [4, 6]],
+                "cost": 1.0,
+                "savings_cost": 1.1,
+            }
+            f.write(json.dumps(row) + "\n")
+
+
+def test_sequences_visit_every_customer_once_per_permutation():
+    rng = np.random.default_rng(1)
+    seqs = sequences([[1, 3], [2, 5], [4, 6]], 16, rng)
+    assert seqs.shape == (16, 9)
+    for s in seqs:
+        assert sorted(s[s > 0].tolist()) == [1, 2, 3, 4, 5, 6]
+        assert s[-1] == 0 and (s == 0).sum() == 3
+    assert len({tuple(s) for s in seqs}) > 1, "orders and directions vary"
+
+
+def test_loss_is_finite_and_learnable():
+    torch.manual_seed(0)
+    with tempfile.TemporaryDirectory() as d:
+        path = Path(d) / "teacher.jsonl"
+        _teacher_file(path)
+        data = TeacherSet(path)
+    assert len(data) == 4 and data.n == 6
+    model = PomoCVRP(dim=32, layers=1, heads=4)
+    opt = torch.optim.Adam(model.parameters(), lr=3e-3)
+    rng = np.random.default_rng(2)
+    first = None
+    for _ in range(40):
+        loss, length = sl_loss(model, data, 4, 4, rng)
+        assert torch.isfinite(loss), "every teacher move must be allowed by the mask"
+        assert length == 9
+        opt.zero_grad()
+        loss.backward()
+        opt.step()
+        first = first if first is not None else float(loss)
+    assert float(loss) < first, (first, float(loss))
+
+
+if __name__ == "__main__":
+    test_sequences_visit_every_customer_once_per_permutation()
+    test_loss_is_finite_and_learnable()
+    print("ok")
