@@ -105,8 +105,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let flag = interrupted.clone();
     ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
         .context("installing the Ctrl-C handler")?;
-    let setup_seconds = started.elapsed().as_secs_f64();
-    let budget = Duration::from_secs_f64(args.time).saturating_sub(started.elapsed());
+    let setup = started.elapsed();
+    let budget = Duration::from_secs_f64(args.time).saturating_sub(setup);
     let mut rules = vec![Stop::Time(budget), Stop::Interrupt(interrupted.clone())];
     rules.extend(args.iterations.map(Stop::Iterations));
 
@@ -133,8 +133,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(path) = &args.trajectory {
         write_trajectory(path, &result)?;
     }
-    let mut summary = summarise(&args, &problem, &result, bks.map(|b| b.cost), &interrupted);
-    summary.setup_seconds = setup_seconds;
+    let summary = summarise(
+        &args,
+        &problem,
+        &result,
+        bks.map(|b| b.cost),
+        &interrupted,
+        setup,
+    );
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
@@ -149,6 +155,7 @@ fn summarise<'a>(
     result: &RunResult,
     bks: Option<f64>,
     interrupted: &AtomicBool,
+    setup: Duration,
 ) -> Summary<'a> {
     let seconds = result.elapsed.as_secs_f64();
     Summary {
@@ -166,7 +173,7 @@ fn summarise<'a>(
         gap_percent: bks.map(|b| 100.0 * (result.cost - b) / b),
         interrupted: interrupted.load(Ordering::Relaxed),
         solution_file: args.out.as_deref(),
-        setup_seconds: 0.0,
+        setup_seconds: setup.as_secs_f64(),
         peak_rss_kib: peak_rss_kib(),
     }
 }

@@ -61,7 +61,8 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         let solution = Solution::new(sub.lift(&solution)?);
         solution.validate(inst)?;
         let cost = solution.cost(inst);
-        savings_total += init.cost(inst);
+        let savings_cost = init.cost(inst);
+        savings_total += savings_cost;
         teacher_total += cost;
         let unit = |k: usize| [inst.coords()[k].x / GRID, inst.coords()[k].y / GRID];
         let line = serde_json::json!({
@@ -71,7 +72,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             "capacity": inst.capacity(),
             "routes": solution.routes(),
             "cost": cost,
-            "savings_cost": init.cost(inst),
+            "savings_cost": savings_cost,
         });
         text.push_str(&line.to_string());
         text.push('\n');
