@@ -55,3 +55,10 @@ fn a_missing_model_is_a_clear_error() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("/nonexistent/pomo-x.json"), "{err}");
 }
+
+#[test]
+fn nrr_with_polished_rollouts_improves_the_savings_start() {
+    let s = solve_nrr(&["--pomo-polish", "4", "--pomo-starts", "8"]);
+    assert_eq!(s["iterations"], 3);
+    assert!(s["cost"].as_f64().unwrap() < s["initial_cost"].as_f64().unwrap());
+}

@@ -5,8 +5,10 @@
 //! ```text
 //! RAYON_NUM_THREADS=1 cargo run --release -p nrr-neural --example pomo_vs_savings -- \
 //!     [--n 50] [--count 200] [--dist mixed|uniform] [--seed 12345] [--backend tract|onnxruntime] \
-//!     [--model PREFIX] [--sisr 5,20,50]
+//!     [--model PREFIX] [--sisr 5,20,50] [--polish K]
 //! ```
+//! `--polish K` also runs both POMO variants with the `K` cheapest rollouts of every instance
+//! improved by the local search (`PomoRecreate::with_polish`).
 //! Costs are on the generator's integer grid (`[0, 100000]²`, rounded distances). `--sisr`
 //! lists SISR iteration budgets per customer; each runs from the savings solution, so its time
 //! can be set beside POMO's (run with `RAYON_NUM_THREADS=1` for a one-core comparison: the
@@ -29,6 +31,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let (mut dist, mut backend, mut ort_lib) = (Distribution::Mixed, BackendKind::Tract, None);
     let mut model_path = root.join("models/pomo-n50");
     let mut sisr: Vec<f64> = Vec::new();
+    let mut polish_values = vec![0usize];
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
@@ -51,6 +54,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
                     .map(str::parse)
                     .collect::<Result<_, _>>()?
             }
+            "--polish" => polish_values.push(value()?.parse()?),
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
@@ -74,9 +78,11 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         "{count} {} instances, n = {n}: savings {savings:.1}",
         dist.as_str()
     );
-    for aug in [false, true] {
+    for (polish, aug) in polish_values.iter().flat_map(|&p| [(p, false), (p, true)]) {
         let model = PomoModel::load(&model_path, &backend)?;
-        let mut pomo = PomoRecreate::new(model).with_augmentation(aug);
+        let mut pomo = PomoRecreate::new(model)
+            .with_augmentation(aug)
+            .with_polish(polish);
         let t = Instant::now();
         let mut total = 0.0;
         for chunk in batch.chunks(16) {
@@ -85,8 +91,12 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             }
         }
         let mean = total / count as f64;
+        let ls = match polish {
+            0 => String::new(),
+            k => format!(" + local search of the {k} best"),
+        };
         println!(
-            "POMO greedy multi-start{}: {mean:.1} ({:+.2} % vs savings) in {:.1} s",
+            "POMO greedy multi-start{}{ls}: {mean:.1} ({:+.2} % vs savings) in {:.1} s",
             if aug { " x8 aug" } else { "" },
             100.0 * (savings - mean) / savings,
             t.elapsed().as_secs_f64()

@@ -4,8 +4,9 @@ use crate::error::{NeuralError, Result};
 use crate::model::PomoModel;
 use crate::rollout::{Decoding, FrameInstance, Job, RolloutStats, Tour, run_jobs};
 use nrr_core::{DEPOT, Instance, NodeId, Recreate, Solution, SolverRng, StrategyError, SubProblem};
+use nrr_heuristics::recreate::LocalSearchPolish;
 use rand::seq::index;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// Maps an instance into the model's frame: the bounding box of depot and customers is moved
 /// to the origin and scaled by its larger side (aspect ratio kept), so every coordinate lies in
@@ -77,6 +78,14 @@ pub fn tour_to_solution(tour: &[u32]) -> Solution {
     Solution::new(routes)
 }
 
+/// Keeps the `k` cheapest rollouts of `ranked`, cheapest first, dropping rollouts that repeat
+/// an already kept cost (in practice the same tours from another start or symmetry).
+fn cheapest_distinct(ranked: &mut Vec<(f64, &Tour)>, k: usize) {
+    ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
+    ranked.dedup_by(|b, a| b.0 == a.0);
+    ranked.truncate(k);
+}
+
 /// Length of a node sequence (depot-to-depot pieces included) under the instance's metric.
 fn tour_cost(instance: &Instance, tour: &[NodeId]) -> f64 {
     tour.windows(2).map(|w| instance.dist(w[0], w[1])).sum()
@@ -87,7 +96,10 @@ fn tour_cost(instance: &Instance, tour: &[NodeId]) -> f64 {
 /// For every sub-problem: map it into the model's frame ([`to_frame`]), optionally make the 8
 /// symmetric copies ([`augment8`]), run the rollouts (greedy from each start customer, or
 /// sampled), evaluate every rollout with the sub-instance's own metric (e.g. CVRPLIB's rounded
-/// distances, not the normalised frame) and keep the cheapest.
+/// distances, not the normalised frame) and keep the cheapest. With
+/// [`PomoRecreate::with_polish`]`(k)` the `k` cheapest rollouts are first improved by a
+/// local search ([`LocalSearchPolish`]) and the cheapest result is kept (off by default: the
+/// paper's recreate is the model alone).
 ///
 /// **Improvement step:** when the best rollout is not strictly cheaper than the sub-graph's
 /// current tours, the current tours are returned unchanged ([`SubProblem::current`]). A weak
@@ -110,8 +122,10 @@ pub struct PomoRecreate {
     samples: usize,
     starts: Option<usize>,
     augment: bool,
+    polish: usize,
     batch_rollouts: usize,
     stats: RolloutStats,
+    polish_time: Duration,
 }
 
 impl PomoRecreate {
@@ -126,8 +140,10 @@ impl PomoRecreate {
             samples: 0,
             starts: None,
             augment: false,
+            polish: 0,
             batch_rollouts: Self::DEFAULT_BATCH_ROLLOUTS,
             stats: RolloutStats::default(),
+            polish_time: Duration::ZERO,
         }
     }
 
@@ -158,6 +174,14 @@ impl PomoRecreate {
         self
     }
 
+    /// Improves the `k` cheapest distinct rollouts of every sub-problem with a local search
+    /// (relocate, swap, 2-opt, 2-opt*; [`LocalSearchPolish`]) before choosing; 0 (the
+    /// default) keeps the model's tours as they are.
+    pub fn with_polish(mut self, k: usize) -> Self {
+        self.polish = k;
+        self
+    }
+
     /// Maximum rollouts per decoder call (bounds memory; default
     /// [`PomoRecreate::DEFAULT_BATCH_ROLLOUTS`]); a single sub-problem copy always fits.
     pub fn with_batch_rollouts(mut self, n: usize) -> Self {
@@ -173,6 +197,11 @@ impl PomoRecreate {
     /// Counters and times of all rollouts run so far.
     pub fn stats(&self) -> &RolloutStats {
         &self.stats
+    }
+
+    /// Time spent in the local search of [`PomoRecreate::with_polish`] so far.
+    pub fn polish_time(&self) -> Duration {
+        self.polish_time
     }
 
     /// The start customers (sub-instance ids) of one sub-problem's rollouts.
@@ -240,32 +269,46 @@ impl PomoRecreate {
             &mut self.stats,
         )?;
 
-        let mut best: Vec<Option<(f64, &Tour)>> = vec![None; batch.len()];
+        let keep = self.polish.max(1);
+        let mut ranked: Vec<Vec<(f64, &Tour)>> = vec![Vec::new(); batch.len()];
         for (&i, job_tours) in owner.iter().zip(&tours) {
             let Some(job_tours) = job_tours else { continue };
             let inst = batch[i].instance();
             for tour in job_tours {
-                let cost = tour_cost(inst, tour);
-                if best[i].is_none_or(|(c, _)| cost < c) {
-                    best[i] = Some((cost, tour));
-                }
+                ranked[i].push((tour_cost(inst, tour), tour));
             }
         }
-        Ok(batch
+        let t0 = Instant::now();
+        let out = batch
             .iter()
-            .zip(best)
-            .map(|(sub, best)| {
-                let (cost, tour) = best?;
-                let sol = tour_to_solution(tour);
-                match sol.validate(sub.instance()) {
-                    Ok(()) => Some((sol, cost)),
-                    Err(e) => {
+            .zip(&mut ranked)
+            .map(|(sub, ranked)| {
+                cheapest_distinct(ranked, keep);
+                let inst = sub.instance();
+                let polisher =
+                    (self.polish > 0 && !ranked.is_empty()).then(|| LocalSearchPolish::new(inst));
+                let mut best: Option<(Solution, f64)> = None;
+                for &(cost, tour) in ranked.iter() {
+                    let sol = tour_to_solution(tour);
+                    if let Err(e) = sol.validate(inst) {
                         debug_assert!(false, "infeasible POMO rollout: {e}");
-                        None
+                        continue;
+                    }
+                    let (sol, cost) = match &polisher {
+                        Some(p) => p.polish(&sol),
+                        None => (sol, cost),
+                    };
+                    if best.as_ref().is_none_or(|(_, c)| cost < *c) {
+                        best = Some((sol, cost));
                     }
                 }
+                best
             })
-            .collect())
+            .collect();
+        if self.polish > 0 {
+            self.polish_time += t0.elapsed();
+        }
+        Ok(out)
     }
 
     /// The recreation of each sub-problem, in order: its best rollout when strictly cheaper

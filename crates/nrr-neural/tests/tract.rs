@@ -71,13 +71,14 @@ proptest! {
         seed in any::<u64>(),
         sizes in proptest::collection::vec(2usize..70, 1..4),
         capacity in 9u32..60,
-        option in 0usize..4,
+        option in 0usize..5,
     ) {
         let model = PomoModel::load(common::model_prefix(), &Backend::Tract).unwrap();
         let mut recreate = match option {
             0 => PomoRecreate::new(model),
             1 => PomoRecreate::new(model).with_starts(5).with_augmentation(true),
             2 => PomoRecreate::new(model).sampling(16).with_starts(4),
+            3 => PomoRecreate::new(model).with_starts(6).with_polish(3),
             _ => PomoRecreate::new(model).with_batch_rollouts(1),
         };
         let batch: Vec<SubProblem> = sizes
@@ -121,6 +122,42 @@ fn poor_tours_are_improved_and_results_are_deterministic() {
             sub.current_cost()
         );
     }
+}
+
+#[test]
+fn polishing_never_loses_to_the_plain_rollouts() {
+    let batch: Vec<SubProblem> = (10..16)
+        .map(|s| {
+            let (inst, sol) = random_case(s, 45, 25);
+            whole_subproblem(inst, &sol)
+        })
+        .collect();
+    let best = |polish: usize| {
+        let model = PomoModel::load(common::model_prefix(), &Backend::Tract).unwrap();
+        let mut recreate = PomoRecreate::new(model).with_starts(8).with_polish(polish);
+        let mut rng = SolverRng::seed_from_u64(3);
+        recreate
+            .best_rollouts(&batch, None, &mut rng)
+            .unwrap()
+            .into_iter()
+            .map(|b| b.expect("45 customers, no deadline"))
+            .collect::<Vec<_>>()
+    };
+    let (plain, polished) = (best(0), best(4));
+    let mut strictly_better = 0;
+    for ((sub, (_, plain)), (sol, cost)) in batch.iter().zip(&plain).zip(&polished) {
+        sol.validate(sub.instance()).unwrap();
+        assert!(
+            (sol.cost(sub.instance()) - cost).abs() < 1e-6,
+            "cost is recomputed"
+        );
+        assert!(*cost <= plain + 1e-9, "{cost} > {plain}");
+        strictly_better += usize::from(*cost < plain - 1e-9);
+    }
+    assert!(
+        strictly_better > 0,
+        "the local search improved none of 6 rollouts"
+    );
 }
 
 #[test]

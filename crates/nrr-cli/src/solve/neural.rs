@@ -71,6 +71,11 @@ pub struct NeuralArgs {
     /// Also decode the 8 symmetric copies of every sub-graph (×8 work) for `--method nrr`.
     #[arg(long)]
     pomo_aug: bool,
+    /// Improve the K cheapest rollouts of every sub-graph with a local search (relocate, swap,
+    /// 2-opt, 2-opt*) before choosing, for `--method nrr` [default: 0, the model's tours as
+    /// they are]
+    #[arg(long, value_name = "K", default_value_t = 0)]
+    pomo_polish: usize,
 }
 
 /// The shipped model: `models/pomo-n50` of the repository this binary was built from, else
@@ -105,7 +110,9 @@ pub fn solve<'a>(
         let backend = neural.backend.resolve(neural.ort_lib.as_deref())?;
         let model = PomoModel::load(&path, &backend)
             .with_context(|| format!("loading the POMO model {}", path.display()))?;
-        let mut recreate = PomoRecreate::new(model).with_augmentation(neural.pomo_aug);
+        let mut recreate = PomoRecreate::new(model)
+            .with_augmentation(neural.pomo_aug)
+            .with_polish(neural.pomo_polish);
         if let Some(k) = neural.pomo_starts {
             recreate = recreate.with_starts(k);
         }

@@ -4,7 +4,9 @@
 //! - [`SisrRecreate`]: a strong heuristic sub-solver (SISR under simulated annealing plus a
 //!   local search), warm-started from the current tours so that it never makes them worse;
 //!   the yardstick a neural recreate has to beat;
-//! - [`DistanceMatrix`]: the dense distance matrix both use on sub-instances.
+//! - [`LocalSearchPolish`]: the sub-solver's local search alone, to polish any solution of a
+//!   sub-instance (e.g. a neural construction's tours);
+//! - [`DistanceMatrix`]: the dense distance matrix all of them use on sub-instances.
 //!
 //! Both solve a batch in parallel with rayon, each sub-problem with its own `ChaCha8Rng` seeded
 //! from the caller's rng in batch order before the parallel section, so that the results do not
@@ -14,11 +16,13 @@ mod insertion;
 mod local_search;
 mod matrix;
 mod plan;
+mod polish;
 mod savings;
 mod subsolver;
 
 pub use insertion::{BestInsertion, InsertionOrder};
 pub use matrix::DistanceMatrix;
+pub use polish::LocalSearchPolish;
 pub use subsolver::{IterationBudget, SisrRecreate};
 
 use nrr_core::{Solution, SolverRng, SubProblem};
