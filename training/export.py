@@ -212,7 +212,9 @@ def main(argv=None):
                                           "single-head compatibility / sqrt(d), clip*tanh, + mask, log_softmax"},
         "training": {"n_train": cfg["n"], "steps": ck["step"], "epochs": ck["epoch"], "batch": cfg["batch"],
                      "lr": cfg["lr"], "data": f"{int(100 * cfg['mixed_share'])}% mixed / rest uniform", "run": cfg.get("run"),
-                     "checkpoint": str(Path(args.ckpt).resolve().relative_to(REPO)) if Path(args.ckpt).resolve().is_relative_to(REPO) else args.ckpt},
+                     "checkpoint": str(Path(args.ckpt).resolve().relative_to(REPO)) if Path(args.ckpt).resolve().is_relative_to(REPO) else args.ckpt,
+                     **({"teacher": cfg["teacher"]} if cfg.get("teacher") else {}),
+                     **({"init_from": cfg["init_from"]} if cfg.get("init_from") else {})},
         "validation": None if last is None else {
             "set": f"{cfg['val_size']} mixed instances, n={cfg['n']}, seed {cfg['val_seed']}",
             "step": last["step"], "greedy_multistart": last["val_greedy"], "aug8": last["val_aug8"],

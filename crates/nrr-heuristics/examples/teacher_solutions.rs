@@ -7,18 +7,30 @@
 //! "savings_cost":…}` with coordinates in the unit square (the generator's grid / 100000),
 //! customers numbered 1..=n, and costs on the grid.
 //!
+//! `--shape wedge` writes sub-graph-shaped instances instead, like the ones the engine hands
+//! to a recreate: a `mixed` instance of 300–3000 customers is generated, and the `n`
+//! customers of a random angular window around its depot (consecutive by polar angle, as a
+//! sweep sub-graph collects them) form the sub-instance with the same depot; the capacity is
+//! the generator's times a random factor in [1, 3] (routes of ~10–30 customers, as in the X
+//! set). Coordinates are then in the model's frame (bounding box of depot and customers
+//! moved to the origin and scaled by its larger side, as `nrr-neural` maps a sub-graph) and
+//! costs on the grid.
+//!
 //! ```text
 //! cargo run --release -p nrr-heuristics --example teacher_solutions -- \
-//!     --n 50 --count 50000 --seed 1 --iterations 20 --out training/data/teacher-n50.jsonl
+//!     --n 50 --count 50000 --seed 1 --iterations 20 [--shape whole|wedge] \
+//!     --out training/data/teacher-n50.jsonl
 //! ```
 
+use nalgebra::Point2;
 use nrr_core::{
-    InitialSolution, Problem, Recreate, Solution, SolverRng, SubGraph, SubProblem, WorkingSolution,
+    InitialSolution, Instance, Metric, Problem, Recreate, Solution, SolverRng, SubGraph,
+    SubProblem, WorkingSolution,
 };
 use nrr_data::{Distribution, GeneratorConfig, generate};
 use nrr_heuristics::Savings;
 use nrr_heuristics::recreate::{IterationBudget, SisrRecreate};
-use rand::SeedableRng;
+use rand::{Rng, SeedableRng};
 use std::io::Write as _;
 use std::path::PathBuf;
 
@@ -28,6 +40,7 @@ const GRID: f64 = 100_000.0;
 fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let (mut n, mut count, mut seed, mut iterations) = (50usize, 1000u64, 1u64, 20.0f64);
     let mut out = PathBuf::from("teacher.jsonl");
+    let mut wedge = false;
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
@@ -37,6 +50,13 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             "--seed" => seed = value()?.parse()?,
             "--iterations" => iterations = value()?.parse()?,
             "--out" => out = PathBuf::from(value()?),
+            "--shape" => {
+                wedge = match value()?.as_str() {
+                    "whole" => false,
+                    "wedge" => true,
+                    other => return Err(format!("--shape: whole or wedge, not {other}").into()),
+                }
+            }
             other => return Err(format!("unknown argument {other}").into()),
         }
     }
@@ -48,8 +68,12 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let mut text = String::new();
     let (mut savings_total, mut teacher_total) = (0.0, 0.0);
     for i in 0..count {
-        let config = if i % 2 == 0 { &mixed } else { &uniform };
-        let problem = Problem::new(generate(config, i / 2)?.instance);
+        let problem = if wedge {
+            Problem::new(wedge_instance(n, seed, i, &mut rng)?)
+        } else {
+            let config = if i % 2 == 0 { &mixed } else { &uniform };
+            Problem::new(generate(config, i / 2)?.instance)
+        };
         let inst = problem.instance();
         let init = Savings::default().initial(&problem, &mut rng)?;
         let state = WorkingSolution::from_solution(inst, &init);
@@ -64,7 +88,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         let savings_cost = init.cost(inst);
         savings_total += savings_cost;
         teacher_total += cost;
-        let unit = |k: usize| [inst.coords()[k].x / GRID, inst.coords()[k].y / GRID];
+        let unit = frame(inst, wedge);
         let line = serde_json::json!({
             "depot": unit(0),
             "cust": (1..=inst.num_customers()).map(unit).collect::<Vec<_>>(),
@@ -85,4 +109,67 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         100.0 * (savings_total - teacher_total) / savings_total
     );
     Ok(())
+}
+
+/// Instance `index` of the wedge shape: `n` customers of a larger generated `mixed` instance
+/// that are consecutive by polar angle around its depot, with a scaled capacity.
+fn wedge_instance(
+    n: usize,
+    seed: u64,
+    index: u64,
+    rng: &mut SolverRng,
+) -> Result<Instance, Box<dyn std::error::Error + Send + Sync>> {
+    let big_n = rng.random_range(300..=3000).max(n);
+    let big = generate(
+        &GeneratorConfig::new(Distribution::Mixed, big_n, seed),
+        index,
+    )?
+    .instance;
+    let depot = big.coords()[0];
+    let mut by_angle: Vec<(f64, usize)> = (1..=big_n)
+        .map(|c| {
+            let p = big.coords()[c];
+            ((p.y - depot.y).atan2(p.x - depot.x), c)
+        })
+        .collect();
+    by_angle.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let first = rng.random_range(0..big_n);
+    let chosen = (0..n).map(|k| by_angle[(first + k) % big_n].1);
+    let mut coords = vec![depot];
+    let mut demands = vec![0];
+    for c in chosen {
+        coords.push(big.coords()[c]);
+        demands.push(big.demand(c as u32));
+    }
+    let capacity = (f64::from(big.capacity()) * rng.random_range(1.0..3.0)).round() as u32;
+    Ok(Instance::new(
+        format!("wedge-{index}"),
+        coords,
+        demands,
+        capacity,
+        Metric::RoundedEuclidean,
+    )?)
+}
+
+/// The coordinates a model sees: the grid scaled to the unit square (`whole`), or the
+/// instance's bounding box moved to the origin and scaled by its larger side (`wedge`, the
+/// frame `nrr-neural` maps a sub-graph into).
+fn frame(inst: &Instance, bounding_box: bool) -> impl Fn(usize) -> [f64; 2] + '_ {
+    let pts = inst.coords();
+    let (lo, side) = if bounding_box {
+        let lo = pts
+            .iter()
+            .fold(Point2::new(f64::INFINITY, f64::INFINITY), |a, p| {
+                Point2::new(a.x.min(p.x), a.y.min(p.y))
+            });
+        let hi = pts
+            .iter()
+            .fold(Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY), |a, p| {
+                Point2::new(a.x.max(p.x), a.y.max(p.y))
+            });
+        (lo, (hi.x - lo.x).max(hi.y - lo.y).max(1.0))
+    } else {
+        (Point2::new(0.0, 0.0), GRID)
+    };
+    move |k| [(pts[k].x - lo.x) / side, (pts[k].y - lo.y) / side]
 }
