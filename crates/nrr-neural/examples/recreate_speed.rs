@@ -7,11 +7,13 @@
 //! ```text
 //! cargo run --release -p nrr-neural --example recreate_speed -- \
 //!     [--backend tract|onnxruntime] [--ort-lib PATH] [--starts 100] [--aug] \
-//!     [--sampling N] [--batch-rollouts N] [--sgs 16] [--target 100] [--reps 3] [INSTANCE]
+//!     [--sampling N] [--batch-rollouts N] [--sgs 16] [--target 100] [--reps 3] \
+//!     [--model PREFIX] [--polish K] [INSTANCE]
 //! ```
 
 use nrr_core::WorkingSolution;
 use nrr_core::{InitialSolution, Problem, Recreate, SolverRng, SubGraphBuilder, SubProblem};
+use nrr_heuristics::recreate::LocalSearchPolish;
 use nrr_heuristics::{Savings, SweepSubGraphs};
 use nrr_neural::{BackendKind, PomoModel, PomoRecreate};
 use rand::SeedableRng;
@@ -24,6 +26,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let (mut backend, mut ort_lib) = (BackendKind::Tract, None);
     let (mut starts, mut aug, mut sampling) = (100usize, false, None);
     let (mut batch_rollouts, mut sgs, mut target, mut reps) = (None, 16usize, 100usize, 3usize);
+    let (mut model_path, mut polish) = (root.join("models/pomo-n50"), 0usize);
     let mut args = std::env::args().skip(1);
     while let Some(a) = args.next() {
         let mut value = || args.next().ok_or(format!("{a} needs a value"));
@@ -37,6 +40,8 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             "--sgs" => sgs = value()?.parse()?,
             "--target" => target = value()?.parse()?,
             "--reps" => reps = value()?.parse()?,
+            "--model" => model_path = PathBuf::from(value()?),
+            "--polish" => polish = value()?.parse()?,
             _ => instance = PathBuf::from(a),
         }
     }
@@ -71,11 +76,12 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
 
     let t = Instant::now();
     let backend = backend.resolve(ort_lib.as_deref())?;
-    let model = PomoModel::load(root.join("models/pomo-n50"), &backend)?;
+    let model = PomoModel::load(&model_path, &backend)?;
     let load_s = t.elapsed().as_secs_f64();
     let mut recreate = PomoRecreate::new(model)
         .with_starts(starts)
-        .with_augmentation(aug);
+        .with_augmentation(aug)
+        .with_polish(polish);
     if let Some(n) = sampling {
         recreate = recreate.sampling(n);
     }
@@ -92,6 +98,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     // Warm-up (first-run allocations, tract's plan for the input set).
     recreate.recreate(&batch, None, &mut rng)?;
     let before = recreate.stats().clone();
+    let polish_before = recreate.polish_time();
     let t = Instant::now();
     let mut ratio = 0.0;
     let mut better = 0;
@@ -107,8 +114,8 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let s = recreate.stats();
     let per = |d: std::time::Duration, b: std::time::Duration| (d - b).as_secs_f64() / reps as f64;
     println!(
-        "starts {starts} aug {aug} sampling {sampling:?}: {:.3} s per call of {} SGs = {:.2} SG/s \
-         (encoder {:.3} s, decoder {:.3} s in {} steps, host {:.3} s per call); \
+        "starts {starts} aug {aug} sampling {sampling:?} polish {polish}: {:.3} s per call of {} SGs = {:.2} SG/s \
+         (encoder {:.3} s, decoder {:.3} s in {} steps, host {:.3} s, local search {:.3} s per call); \
          best rollout / savings tours {:.4} on average, cheaper in {better} of {} SGs",
         secs / reps as f64,
         batch.len(),
@@ -117,8 +124,26 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         per(s.decoder_time, before.decoder_time),
         (s.decoder_steps - before.decoder_steps) / reps as u64,
         per(s.host_time, before.host_time),
+        (recreate.polish_time() - polish_before).as_secs_f64() / reps as f64,
         ratio / (reps * batch.len()) as f64,
         reps * batch.len(),
     );
+    if polish > 0 {
+        // The control: the same local search on the savings tours themselves.
+        let (mut ratio, mut better, mut ls_better) = (0.0, 0, 0);
+        let out = recreate.best_rollouts(&batch, None, &mut rng)?;
+        for (sub, best) in batch.iter().zip(&out) {
+            let (_, cost) = LocalSearchPolish::new(sub.instance()).polish(sub.current());
+            ratio += cost / sub.current_cost();
+            better += usize::from(cost < sub.current_cost());
+            ls_better += usize::from(best.as_ref().is_some_and(|b| b.1 < cost));
+        }
+        println!(
+            "control, local search on the savings tours: {:.4} on average, cheaper in {better} of {}; \
+             polished rollouts beat it in {ls_better}",
+            ratio / batch.len() as f64,
+            batch.len()
+        );
+    }
     Ok(())
 }
