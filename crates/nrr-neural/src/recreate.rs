@@ -223,8 +223,9 @@ impl PomoRecreate {
         }
     }
 
-    /// The cheapest rollout of each sub-problem with its cost under the sub-instance's metric,
-    /// without the fallback to the current tours: `None` for sub-problems of fewer than two
+    /// The cheapest rollout of each sub-problem (after the local search, with
+    /// [`PomoRecreate::with_polish`]) with its cost under the sub-instance's metric, without
+    /// the fallback to the current tours: `None` for sub-problems of fewer than two
     /// customers (nothing to decide) and for those not finished before `deadline`. Every
     /// returned solution has passed [`Solution::validate`].
     pub fn best_rollouts(
