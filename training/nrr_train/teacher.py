@@ -1,7 +1,7 @@
 """Supervised (teacher-forced) training from heuristic solutions.
 
 The teacher file is JSON lines written by the Rust example
-``cargo run --release -p nrr-heuristics --example teacher_solutions`` (SISR solutions of
+``cargo run --release -p nrr-neural --example teacher_solutions`` (SISR solutions of
 generated instances; coordinates in the unit square, customers 1..n, routes as lists).
 
 Each teacher solution becomes ``perms`` action sequences (random route order, random direction

@@ -12,17 +12,15 @@
 //! customers of a random angular window around its depot (consecutive by polar angle, as a
 //! sweep sub-graph collects them) form the sub-instance with the same depot; the capacity is
 //! the generator's times a random factor in [1, 3] (routes of ~10–30 customers, as in the X
-//! set). Coordinates are then in the model's frame (bounding box of depot and customers
-//! moved to the origin and scaled by its larger side, as `nrr-neural` maps a sub-graph) and
-//! costs on the grid.
+//! set). Coordinates are then in the model's frame (`nrr_neural::to_frame`, exactly as the
+//! recreate maps a sub-graph) and costs on the grid.
 //!
 //! ```text
-//! cargo run --release -p nrr-heuristics --example teacher_solutions -- \
+//! cargo run --release -p nrr-neural --example teacher_solutions -- \
 //!     --n 50 --count 50000 --seed 1 --iterations 20 [--shape whole|wedge] \
 //!     --out training/data/teacher-n50.jsonl
 //! ```
 
-use nalgebra::Point2;
 use nrr_core::{
     InitialSolution, Instance, Metric, Problem, Recreate, Solution, SolverRng, SubGraph,
     SubProblem, WorkingSolution,
@@ -88,7 +86,16 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         let savings_cost = init.cost(inst);
         savings_total += savings_cost;
         teacher_total += cost;
-        let unit = frame(inst, wedge);
+        let frame = if wedge {
+            Some(nrr_neural::to_frame(inst)?)
+        } else {
+            None
+        };
+        let unit = |k: usize| match &frame {
+            Some(f) if k == 0 => f.depot.map(f64::from),
+            Some(f) => f.customers[k - 1].map(f64::from),
+            None => [inst.coords()[k].x / GRID, inst.coords()[k].y / GRID],
+        };
         let line = serde_json::json!({
             "depot": unit(0),
             "cust": (1..=inst.num_customers()).map(unit).collect::<Vec<_>>(),
@@ -149,27 +156,4 @@ fn wedge_instance(
         capacity,
         Metric::RoundedEuclidean,
     )?)
-}
-
-/// The coordinates a model sees: the grid scaled to the unit square (`whole`), or the
-/// instance's bounding box moved to the origin and scaled by its larger side (`wedge`, the
-/// frame `nrr-neural` maps a sub-graph into).
-fn frame(inst: &Instance, bounding_box: bool) -> impl Fn(usize) -> [f64; 2] + '_ {
-    let pts = inst.coords();
-    let (lo, side) = if bounding_box {
-        let lo = pts
-            .iter()
-            .fold(Point2::new(f64::INFINITY, f64::INFINITY), |a, p| {
-                Point2::new(a.x.min(p.x), a.y.min(p.y))
-            });
-        let hi = pts
-            .iter()
-            .fold(Point2::new(f64::NEG_INFINITY, f64::NEG_INFINITY), |a, p| {
-                Point2::new(a.x.max(p.x), a.y.max(p.y))
-            });
-        (lo, (hi.x - lo.x).max(hi.y - lo.y).max(1.0))
-    } else {
-        (Point2::new(0.0, 0.0), GRID)
-    };
-    move |k| [(pts[k].x - lo.x) / side, (pts[k].y - lo.y) / side]
 }
