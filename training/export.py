@@ -211,7 +211,9 @@ def main(argv=None):
                          "decoder_query": "Wq([emb(current) | load]) (d+1 -> d), 8-head masked attention, "
                                           "single-head compatibility / sqrt(d), clip*tanh, + mask, log_softmax"},
         "training": {"n_train": cfg["n"], "steps": ck["step"], "epochs": ck["epoch"], "batch": cfg["batch"],
-                     "lr": cfg["lr"], "data": f"{int(100 * cfg['mixed_share'])}% mixed / rest uniform", "run": cfg.get("run"),
+                     "lr": cfg["lr"], "data": (f"{int(100 * cfg['mixed_share'])}% mixed / rest uniform"
+                              + (f"; {int(100 * cfg['pool_share'])}% of each batch from {cfg['pool']}"
+                                 if cfg.get("pool") and cfg.get("pool_share") else "")), "run": cfg.get("run"),
                      "checkpoint": str(Path(args.ckpt).resolve().relative_to(REPO)) if Path(args.ckpt).resolve().is_relative_to(REPO) else args.ckpt,
                      **({"teacher": cfg["teacher"]} if cfg.get("teacher") else {}),
                      **({"init_from": cfg["init_from"]} if cfg.get("init_from") else {})},

@@ -52,6 +52,9 @@ DEFAULTS = {
     "ckpt_minutes": 10.0,
     "teacher": "",
     "sl_perms": 8,
+    "pool": "",
+    "pool_share": 0.0,
+    "pool_val": "",
 }
 
 
@@ -69,8 +72,15 @@ def sl_step(model, opt, rng, cfg, teacher) -> dict:
     return {"loss": float(loss.detach()), "cost": float("nan"), "best": float("nan"), "gnorm": float(gnorm)}
 
 
-def train_step(model, opt, rng, cfg) -> dict:
-    inst = D.generate_train_batch(rng, cfg["batch"], cfg["n"], cfg["mixed_share"])
+def train_step(model, opt, rng, cfg, pool=None) -> dict:
+    """One REINFORCE step; with a pool, ``pool_share`` of the batch comes from it."""
+    n_pool = int(round(cfg["batch"] * cfg["pool_share"])) if pool is not None else 0
+    parts = []
+    if n_pool:
+        parts.append(D.sample_pool(rng, pool, n_pool))
+    if cfg["batch"] - n_pool:
+        parts.append(D.generate_train_batch(rng, cfg["batch"] - n_pool, cfg["n"], cfg["mixed_share"]))
+    inst = D.concat(parts)
     t = D.to_torch(inst)
     cost, logp, _ = rollout(model, *t, mode="sample")
     adv = cost.mean(dim=1, keepdim=True) - cost  # reward = -cost, baseline = mean over rollouts
@@ -171,7 +181,7 @@ def main(argv=None):
         ckpt = torch.load(latest_path, map_location="cpu", weights_only=False)
         cfg = {**DEFAULTS, **dict(ckpt["config"])}  # keys added since the run started get defaults
         # only schedule-type settings may change on resume
-        for k in ("epochs", "steps_per_epoch", "batch", "lr", "grad_clip", "ckpt_minutes", "mixed_share"):
+        for k in ("epochs", "steps_per_epoch", "batch", "lr", "grad_clip", "ckpt_minutes", "mixed_share", "pool_share"):
             if k in overrides:
                 cfg[k] = overrides[k]
         bad = [k for k in overrides if k not in cfg or overrides[k] != cfg[k]]
@@ -224,6 +234,32 @@ def main(argv=None):
         sav_path.write_text(json.dumps(sav))
         log.info(f"savings on validation set: {sav['mean']:.4f} ({time.time() - t0:.1f}s)")
 
+    # optional training pool (e.g. sub-graph-shaped instances) and a second validation set of that kind
+    pool = None
+    if cfg["pool"]:
+        pool = D.load_instances(cfg["pool"])
+        if pool["cust"].shape[1] != cfg["n"]:
+            raise SystemExit(f"--pool has n = {pool['cust'].shape[1]}, the run has n = {cfg['n']}")
+        log.info(f"training pool: {pool['cust'].shape[0]} instances from {cfg['pool']}, share {cfg['pool_share']}")
+    pool_val = pool_val_t = pool_sav = None
+    if cfg["pool_val"]:
+        pool_val = D.load_instances(cfg["pool_val"], limit=cfg["val_size"])
+        if pool_val["cust"].shape[1] != cfg["n"]:
+            raise SystemExit(f"--pool-val has n = {pool_val['cust'].shape[1]}, the run has n = {cfg['n']}")
+        pool_val_t = D.to_torch(pool_val)
+        pool_sav_path = out_dir / "savings_pool_val.json"
+        if pool_sav_path.exists():
+            pool_sav = json.loads(pool_sav_path.read_text())["mean"]
+        else:
+            pool_sav = float(savings_costs(pool_val).mean())
+            pool_sav_path.write_text(json.dumps({"file": cfg["pool_val"], "mean": pool_sav}))
+        pool_val_path = Path(args.log_dir) / f"{run}-val-pool.csv"
+        new_pool_csv = not pool_val_path.exists()
+        pool_val_f = open(pool_val_path, "a", newline="", buffering=1)
+        pool_val_w = csv.writer(pool_val_f)
+        if new_pool_csv:
+            pool_val_w.writerow(["step", "epoch", "val_greedy", "val_aug8", "savings", "impr_greedy_pct", "impr_aug8_pct", "val_sec", "elapsed_s"])
+
     def validate():
         t0 = time.time()
         g = float(evaluate(model, *val_t, aug=False).mean())
@@ -231,6 +267,20 @@ def main(argv=None):
         s = sav["mean"]
         rec = {"step": step, "epoch": epoch, "val_greedy": g, "val_aug8": a, "savings": s,
                "impr_greedy_pct": 100 * (s - g) / s, "impr_aug8_pct": 100 * (s - a) / s, "val_sec": time.time() - t0}
+        # best.pt is chosen on "score": the aug8 cost, or with a pool validation set the mean of the
+        # two aug8 / savings ratios
+        rec["score"] = a
+        if pool_val_t is not None:
+            t1 = time.time()
+            pg = float(evaluate(model, *pool_val_t, aug=False).mean())
+            pa = float(evaluate(model, *pool_val_t, aug=True).mean())
+            ps = pool_sav
+            rec.update({"pool_greedy": pg, "pool_aug8": pa, "pool_savings": ps,
+                        "score": 0.5 * (a / s + pa / ps)})
+            pool_val_w.writerow([step, epoch, f"{pg:.5f}", f"{pa:.5f}", f"{ps:.5f}", f"{100 * (ps - pg) / ps:.3f}",
+                                 f"{100 * (ps - pa) / ps:.3f}", f"{time.time() - t1:.1f}", f"{elapsed():.0f}"])
+            log.info(f"VAL-POOL step {step}: greedy {pg:.4f} aug8 {pa:.4f} savings {ps:.4f} -> "
+                     f"{100 * (ps - pg) / ps:+.2f}% / {100 * (ps - pa) / ps:+.2f}% vs savings ({time.time() - t1:.0f}s)")
         log.val_w.writerow([step, epoch, f"{g:.5f}", f"{a:.5f}", f"{s:.5f}", f"{rec['impr_greedy_pct']:.3f}",
                             f"{rec['impr_aug8_pct']:.3f}", f"{rec['val_sec']:.1f}", f"{elapsed():.0f}"])
         log.info(f"VAL step {step} epoch {epoch}: greedy {g:.4f} aug8 {a:.4f} savings {s:.4f} "
@@ -241,8 +291,8 @@ def main(argv=None):
         nonlocal best
         if val_rec is not None:
             history.append(val_rec)
-            if best is None or val_rec["val_aug8"] < best:
-                best = val_rec["val_aug8"]
+            if best is None or val_rec["score"] < best:
+                best = val_rec["score"]
                 save_atomic(make_state(model, opt, cfg, step, epoch, rng, best, history, elapsed()), best_path)
                 log.info(f"new best {best:.4f} -> {best_path}")
         save_atomic(make_state(model, opt, cfg, step, epoch, rng, best, history, elapsed()), latest_path)
@@ -269,7 +319,7 @@ def main(argv=None):
     total_steps = cfg["epochs"] * cfg["steps_per_epoch"]
     while step < total_steps:
         t0 = time.time()
-        st = sl_step(model, opt, rng, cfg, teacher) if teacher else train_step(model, opt, rng, cfg)
+        st = sl_step(model, opt, rng, cfg, teacher) if teacher else train_step(model, opt, rng, cfg, pool)
         step += 1
         dt = time.time() - t0
         log.step_w.writerow([step, epoch, f"{st['loss']:.5f}", f"{st['cost']:.5f}", f"{st['best']:.5f}",

@@ -159,3 +159,40 @@ def to_torch(inst: dict, device="cpu"):
     cap = torch.as_tensor(inst["capacity"], dtype=torch.int64, device=device)
     dem_norm = dem.to(torch.float32) / cap[:, None].to(torch.float32)
     return depot, cust, dem_norm, dem, cap
+
+
+def load_instances(paths: str, limit: int | None = None) -> dict:
+    """Instances from JSON-lines files (comma-separated paths), e.g. the sub-graph-shaped
+    (``--shape wedge``) output of the Rust ``teacher_solutions`` example, already in the
+    model's frame.  Only ``depot``, ``cust``, ``demand`` and ``capacity`` are read; all
+    instances must have the same number of customers.  ``limit``: the first ``limit`` only."""
+    import json
+    from pathlib import Path
+
+    rows = []
+    for path in (p for p in paths.split(",") if p):
+        with open(Path(path)) as f:
+            for line in f:
+                if line.strip():
+                    rows.append(json.loads(line))
+                    if limit is not None and len(rows) >= limit:
+                        break
+        if limit is not None and len(rows) >= limit:
+            break
+    if not rows:
+        raise SystemExit(f"{paths}: no instances")
+    sizes = {len(r["cust"]) for r in rows}
+    if len(sizes) != 1:
+        raise SystemExit(f"{paths}: instances of different sizes {sorted(sizes)}")
+    return {
+        "depot": np.array([r["depot"] for r in rows], dtype=np.float32),
+        "cust": np.array([r["cust"] for r in rows], dtype=np.float32),
+        "demand": np.array([r["demand"] for r in rows], dtype=np.int64),
+        "capacity": np.array([r["capacity"] for r in rows], dtype=np.int64),
+    }
+
+
+def sample_pool(rng: np.random.Generator, pool: dict, batch: int) -> dict:
+    """``batch`` instances drawn uniformly (with replacement) from a loaded pool."""
+    idx = rng.integers(0, pool["cust"].shape[0], size=batch)
+    return {key: pool[key][idx] for key in ("depot", "cust", "demand", "capacity")}

@@ -101,6 +101,36 @@ def test_savings_feasible():
         assert routes_cost(inst["depot"][i], inst["cust"][i], routes) < routes_cost(inst["depot"][i], inst["cust"][i], single)
 
 
+
+def test_load_instances_and_pool(tmp_path=None):
+    """JSON-lines instances load with the generator's dtypes; mixed sizes and empty files are refused."""
+    import json
+    import tempfile
+
+    d = Path(tmp_path or tempfile.mkdtemp())
+    rows = [{"depot": [0.0, 0.5], "cust": [[0.1 * k, 0.2] for k in range(1, 4)], "demand": [1, 2, 3],
+             "capacity": 7 + k, "routes": [[1, 2, 3]], "cost": 1.0, "savings_cost": 1.0} for k in range(5)]
+    (d / "a.jsonl").write_text("".join(json.dumps(r) + "\n" for r in rows))
+    inst = D.load_instances(str(d / "a.jsonl"))
+    assert inst["cust"].shape == (5, 3, 2) and inst["cust"].dtype == np.float32
+    assert inst["demand"].dtype == np.int64 and list(inst["capacity"]) == [7, 8, 9, 10, 11]
+    assert D.load_instances(f"{d / 'a.jsonl'},{d / 'a.jsonl'}")["cust"].shape[0] == 10
+    assert D.load_instances(str(d / "a.jsonl"), limit=2)["cust"].shape[0] == 2
+    batch = D.sample_pool(np.random.default_rng(0), inst, 16)
+    assert batch["cust"].shape == (16, 3, 2) and set(batch["capacity"]) <= set(inst["capacity"])
+    mixed = D.concat([batch, D.generate_train_batch(np.random.default_rng(1), 4, 3)])
+    assert mixed["cust"].shape == (20, 3, 2)
+    bad = dict(rows[0], cust=[[0.1, 0.1]], demand=[1])
+    (d / "b.jsonl").write_text(json.dumps(rows[0]) + "\n" + json.dumps(bad) + "\n")
+    (d / "c.jsonl").write_text("\n")
+    for name in ("b.jsonl", "c.jsonl"):
+        try:
+            D.load_instances(str(d / name))
+        except SystemExit:
+            continue
+        raise AssertionError(f"{name} should be refused")
+
+
 if __name__ == "__main__":
     for name, fn in list(globals().items()):
         if name.startswith("test_") and callable(fn):
