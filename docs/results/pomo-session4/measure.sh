@@ -11,7 +11,7 @@ B="--backend onnxruntime --ort-lib $ORT"
 export RAYON_NUM_THREADS=1
 # generated whole instances (Rust generator, 200 mixed), % better than savings
 target/release/examples/pomo_vs_savings --n 50 --count 200 $B --model $M50 --polish 4 > $OUT/val-n50-m50.txt 2>&1
-target/release/examples/pomo_vs_savings --n 100 --count 200 $B --model $NEW --polish 4 > $OUT/val-n100-new.txt 2>&1
+target/release/examples/pomo_vs_savings --n 100 --count 200 $B --model $NEW > $OUT/val-n100-new.txt 2>&1
 # sub-graphs of real instances: best rollout / the SG's savings tours
 for i in X-n502-k39 X-n513-k21 X-n561-k42 X-n627-k43 X-n801-k40 X-n1001-k43; do
   for m in $OLD $NEW; do

@@ -48,7 +48,8 @@ impl fmt::Display for SolveMethod {
 #[derive(clap::Args, Debug)]
 pub struct NeuralArgs {
     /// POMO model for `--method nrr`: path prefix of `<prefix>.json` and its two ONNX graphs
-    /// [default: the repository's models/pomo-n50]
+    /// [default: the repository's models/pomo-n100, trained at n = 100, partly on
+    /// sub-graph-shaped instances]
     #[arg(long)]
     model: Option<PathBuf>,
     /// Inference backend of `--method nrr`: tract (built in) or onnxruntime.
@@ -78,17 +79,17 @@ pub struct NeuralArgs {
     pomo_polish: usize,
 }
 
-/// The shipped model: `models/pomo-n50` of the repository this binary was built from, else
-/// `./models/pomo-n50`.
+/// The shipped model for sub-graphs of ~100 customers: `models/pomo-n100` of the repository
+/// this binary was built from, else `./models/pomo-n100`.
 fn default_model() -> PathBuf {
     let repo = PathBuf::from(concat!(
         env!("CARGO_MANIFEST_DIR"),
-        "/../../models/pomo-n50"
+        "/../../models/pomo-n100"
     ));
     if repo.with_extension("json").is_file() {
         repo
     } else {
-        PathBuf::from("models/pomo-n50")
+        PathBuf::from("models/pomo-n100")
     }
 }
 
