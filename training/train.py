@@ -127,22 +127,26 @@ def make_state(model, opt, cfg, step, epoch, rng, best, history, elapsed=0.0):
     }
 
 
+VAL_HEADER = ["step", "epoch", "val_greedy", "val_aug8", "savings", "impr_greedy_pct", "impr_aug8_pct", "val_sec", "elapsed_s"]
+
+
+def csv_appender(path: Path, header: list[str]):
+    """A line-buffered csv writer appending to ``path``; the header only for a new file."""
+    new = not path.exists()
+    w = csv.writer(open(path, "a", newline="", buffering=1))
+    if new:
+        w.writerow(header)
+    return w
+
+
 class Logger:
     def __init__(self, log_dir: Path, run: str):
         log_dir.mkdir(parents=True, exist_ok=True)
+        self.log_dir = log_dir
         self.text = open(log_dir / f"{run}.log", "a", buffering=1)
         self.step_path = log_dir / f"{run}.csv"
-        self.val_path = log_dir / f"{run}-val.csv"
-        new_step = not self.step_path.exists()
-        new_val = not self.val_path.exists()
-        self.step_f = open(self.step_path, "a", newline="", buffering=1)
-        self.val_f = open(self.val_path, "a", newline="", buffering=1)
-        self.step_w = csv.writer(self.step_f)
-        self.val_w = csv.writer(self.val_f)
-        if new_step:
-            self.step_w.writerow(["step", "epoch", "loss", "train_cost", "train_best", "grad_norm", "sec_step", "elapsed_s", "peak_rss_mb"])
-        if new_val:
-            self.val_w.writerow(["step", "epoch", "val_greedy", "val_aug8", "savings", "impr_greedy_pct", "impr_aug8_pct", "val_sec", "elapsed_s"])
+        self.step_w = csv_appender(self.step_path, ["step", "epoch", "loss", "train_cost", "train_best", "grad_norm", "sec_step", "elapsed_s", "peak_rss_mb"])
+        self.val_w = csv_appender(log_dir / f"{run}-val.csv", VAL_HEADER)
 
     def info(self, msg: str):
         line = f"{time.strftime('%Y-%m-%d %H:%M:%S')} {msg}"
@@ -253,38 +257,37 @@ def main(argv=None):
         else:
             pool_sav = float(savings_costs(pool_val).mean())
             pool_sav_path.write_text(json.dumps({"file": cfg["pool_val"], "mean": pool_sav}))
-        pool_val_path = Path(args.log_dir) / f"{run}-val-pool.csv"
-        new_pool_csv = not pool_val_path.exists()
-        pool_val_f = open(pool_val_path, "a", newline="", buffering=1)
-        pool_val_w = csv.writer(pool_val_f)
-        if new_pool_csv:
-            pool_val_w.writerow(["step", "epoch", "val_greedy", "val_aug8", "savings", "impr_greedy_pct", "impr_aug8_pct", "val_sec", "elapsed_s"])
+        pool_val_w = csv_appender(log.log_dir / f"{run}-val-pool.csv", VAL_HEADER)
+
+    def evaluate_set(t, s: float):
+        """Greedy and aug8 mean costs on one validation set, their % gains over savings ``s``,
+        the seconds taken, and the csv row."""
+        t0 = time.time()
+        g = float(evaluate(model, *t, aug=False).mean())
+        a = float(evaluate(model, *t, aug=True).mean())
+        ig, ia, sec = 100 * (s - g) / s, 100 * (s - a) / s, time.time() - t0
+        row = [step, epoch, f"{g:.5f}", f"{a:.5f}", f"{s:.5f}", f"{ig:.3f}", f"{ia:.3f}", f"{sec:.1f}", f"{elapsed():.0f}"]
+        return g, a, ig, ia, sec, row
 
     def validate():
-        t0 = time.time()
-        g = float(evaluate(model, *val_t, aug=False).mean())
-        a = float(evaluate(model, *val_t, aug=True).mean())
         s = sav["mean"]
+        g, a, ig, ia, sec, row = evaluate_set(val_t, s)
         rec = {"step": step, "epoch": epoch, "val_greedy": g, "val_aug8": a, "savings": s,
-               "impr_greedy_pct": 100 * (s - g) / s, "impr_aug8_pct": 100 * (s - a) / s, "val_sec": time.time() - t0}
+               "impr_greedy_pct": ig, "impr_aug8_pct": ia, "val_sec": sec}
         # best.pt is chosen on "score": the aug8 cost, or with a pool validation set the mean of the
         # two aug8 / savings ratios
         rec["score"] = a
         if pool_val_t is not None:
-            t1 = time.time()
-            pg = float(evaluate(model, *pool_val_t, aug=False).mean())
-            pa = float(evaluate(model, *pool_val_t, aug=True).mean())
             ps = pool_sav
+            pg, pa, pig, pia, psec, prow = evaluate_set(pool_val_t, ps)
             rec.update({"pool_greedy": pg, "pool_aug8": pa, "pool_savings": ps,
                         "score": 0.5 * (a / s + pa / ps)})
-            pool_val_w.writerow([step, epoch, f"{pg:.5f}", f"{pa:.5f}", f"{ps:.5f}", f"{100 * (ps - pg) / ps:.3f}",
-                                 f"{100 * (ps - pa) / ps:.3f}", f"{time.time() - t1:.1f}", f"{elapsed():.0f}"])
+            pool_val_w.writerow(prow)
             log.info(f"VAL-POOL step {step}: greedy {pg:.4f} aug8 {pa:.4f} savings {ps:.4f} -> "
-                     f"{100 * (ps - pg) / ps:+.2f}% / {100 * (ps - pa) / ps:+.2f}% vs savings ({time.time() - t1:.0f}s)")
-        log.val_w.writerow([step, epoch, f"{g:.5f}", f"{a:.5f}", f"{s:.5f}", f"{rec['impr_greedy_pct']:.3f}",
-                            f"{rec['impr_aug8_pct']:.3f}", f"{rec['val_sec']:.1f}", f"{elapsed():.0f}"])
+                     f"{pig:+.2f}% / {pia:+.2f}% vs savings ({psec:.0f}s)")
+        log.val_w.writerow(row)
         log.info(f"VAL step {step} epoch {epoch}: greedy {g:.4f} aug8 {a:.4f} savings {s:.4f} "
-                 f"-> {rec['impr_greedy_pct']:+.2f}% / {rec['impr_aug8_pct']:+.2f}% vs savings ({rec['val_sec']:.0f}s)")
+                 f"-> {ig:+.2f}% / {ia:+.2f}% vs savings ({sec:.0f}s)")
         return rec
 
     def checkpoint(tag: str, val_rec=None):

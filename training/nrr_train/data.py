@@ -184,6 +184,11 @@ def load_instances(paths: str, limit: int | None = None) -> dict:
     sizes = {len(r["cust"]) for r in rows}
     if len(sizes) != 1:
         raise SystemExit(f"{paths}: instances of different sizes {sorted(sizes)}")
+    return instance_arrays(rows)
+
+
+def instance_arrays(rows: list[dict]) -> dict:
+    """The generator's dict of arrays from parsed JSON instance rows (same n)."""
     return {
         "depot": np.array([r["depot"] for r in rows], dtype=np.float32),
         "cust": np.array([r["cust"] for r in rows], dtype=np.float32),

@@ -18,6 +18,7 @@ from pathlib import Path
 import numpy as np
 import torch
 
+from .data import instance_arrays
 from .model import PomoCVRP, augment8, step_mask
 
 
@@ -32,10 +33,8 @@ class TeacherSet:
         if any(len(r["cust"]) != n for r in rows):
             raise SystemExit(f"{path}: instances of different sizes")
         self.n = n
-        self.depot = np.array([r["depot"] for r in rows], dtype=np.float32)
-        self.cust = np.array([r["cust"] for r in rows], dtype=np.float32)
-        self.demand = np.array([r["demand"] for r in rows], dtype=np.int64)
-        self.capacity = np.array([r["capacity"] for r in rows], dtype=np.int64)
+        inst = instance_arrays(rows)
+        self.depot, self.cust, self.demand, self.capacity = (inst[k] for k in ("depot", "cust", "demand", "capacity"))
         self.routes = [r["routes"] for r in rows]
         self.teacher_cost = np.array([r["cost"] for r in rows])
         self.savings_cost = np.array([r["savings_cost"] for r in rows])
