@@ -5,6 +5,8 @@
 //! and acceptance rules (simulated annealing, greedy, threshold accepting).
 #![deny(missing_docs)]
 pub mod accept;
+pub mod granular;
+pub use granular::{GranularSearch, Improved};
 pub mod recreate;
 pub use recreate::{BestInsertion, InsertionOrder, IterationBudget, SisrRecreate};
 pub mod savings;

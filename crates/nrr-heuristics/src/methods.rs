@@ -3,8 +3,8 @@
 
 use crate::accept::SimulatedAnnealing;
 use crate::{
-    BestInsertion, InsertionOrder, IterationBudget, PotentialScorer, RandomScorer, Savings,
-    SisrRecreate, Sweep, SweepSubGraphs, TourKnn,
+    BestInsertion, Improved, InsertionOrder, IterationBudget, PotentialScorer, RandomScorer,
+    Savings, SisrRecreate, Sweep, SweepSubGraphs, TourKnn,
 };
 use nrr_core::select::{Disjoint, Multi};
 use nrr_core::{
@@ -27,8 +27,9 @@ pub enum Method {
     /// best-insertion recreate (farthest customer first: in random order it never improved a
     /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
-    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init,
-    /// disjoint sweep SGs (200 customers), potential scores, disjoint selection (16),
+    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
+    /// improved by a granular local search over the whole instance, disjoint sweep SGs
+    /// (200 customers, at least 10 tours), potential scores, disjoint selection (16),
     /// simulated annealing.
     NrrHeuristic,
 }
@@ -91,6 +92,15 @@ pub const RESTART: Restart = Restart {
 /// customer).
 pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
 
+/// Fewest tours per SG of `nrr-heuristic` (SGs are sized in tours where tours are long). With
+/// the 200-customer target alone, Flanders2 (30,000 customers, ~117 per tour) got SGs of two
+/// tours, between which the sub-solver can exchange little: 6.80 % gap in 60 s (2 threads).
+/// At least 4 / 6 / 10 tours: 5.62 / 5.01 / 4.07 % (the last with 50 SISR iterations per
+/// customer); Brussels2 (~88 per tour) 8.16 → 3.71 %, Flanders1 (~29 per tour) 1.73 → 1.63 %.
+/// X instances have at most ~25 customers per tour, so 200 customers hold 8 or more tours and
+/// their SGs barely change.
+pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 10;
+
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
 pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
@@ -127,14 +137,17 @@ pub fn engine(method: Method, problem: &Problem) -> Option<Engine<'_>> {
                 )),
         ),
         Method::NrrHeuristic => Some(
-            base.with_subgraphs(Box::new(
-                SweepSubGraphs::default().with_target(NRR_HEURISTIC_SG_TARGET),
-            ))
-            .with_scorer(Box::new(PotentialScorer::default()))
-            .with_selector(Box::new(Disjoint::default()))
-            .with_recreate(Box::new(SisrRecreate::default().with_iterations(
-                IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
-            ))),
+            base.with_init(Box::new(Improved::new(Savings::default())))
+                .with_subgraphs(Box::new(
+                    SweepSubGraphs::default()
+                        .with_target(NRR_HEURISTIC_SG_TARGET)
+                        .with_min_tours(NRR_HEURISTIC_SG_MIN_TOURS),
+                ))
+                .with_scorer(Box::new(PotentialScorer::default()))
+                .with_selector(Box::new(Disjoint::default()))
+                .with_recreate(Box::new(SisrRecreate::default().with_iterations(
+                    IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+                ))),
         ),
     }
 }

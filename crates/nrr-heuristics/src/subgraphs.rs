@@ -20,15 +20,15 @@ const BRUTE_FORCE_TOURS: usize = 128;
 /// are grouped consecutively (the paper's final NRR uses it with disjoint selection).
 ///
 /// Walking along the angular order, the open SG is closed before the next tour is added once
-/// it holds at least 2 tours and either its size exceeds `(1 − tol) · n_target` or the next
-/// tour would push it past `(1 + tol) · n_target` (`tol = 0.15`, `n_target = 100`, as in the
-/// reference). An SG with a single tour therefore always takes the next tour, even if that
-/// overshoots the upper bound.
+/// it holds at least `min_tours` tours (default 2) and either its size exceeds
+/// `(1 − tol) · n_target` or the next tour would push it past `(1 + tol) · n_target`
+/// (`tol = 0.15`, `n_target = 100`, as in the reference). An SG with fewer tours therefore
+/// always takes the next tour, even if that overshoots the upper bound.
 ///
 /// - **Disjoint** (default): one forward sweep from a random start tour partitions all tours
-///   into pairwise disjoint SGs. A leftover of a single tour at the end of the sweep is merged
-///   into the smaller of its two angular neighbours (the last or the first SG), a leftover of
-///   at least 2 tours is kept as its own (possibly small) SG.
+///   into pairwise disjoint SGs. A leftover of fewer than `min_tours` tours at the end of the
+///   sweep is merged into the smaller of its two angular neighbours (the last or the first
+///   SG), a larger leftover is kept as its own (possibly small) SG.
 /// - **Non-disjoint**: the same sweep from `starts` (default 8) start tours spread evenly
 ///   around the circle (random offset), each in both directions; duplicate SGs (same
 ///   [`SubGraph::key`]) are removed.
@@ -40,16 +40,19 @@ pub struct SweepSubGraphs {
     tolerance: f64,
     disjoint: bool,
     starts: usize,
+    min_tours: usize,
 }
 
 impl Default for SweepSubGraphs {
-    /// `n_target = 100`, tolerance 0.15, disjoint, 8 starts when not disjoint.
+    /// `n_target = 100`, tolerance 0.15, disjoint, 8 starts when not disjoint, at least 2
+    /// tours per SG.
     fn default() -> Self {
         Self {
             target: DEFAULT_TARGET,
             tolerance: 0.15,
             disjoint: true,
             starts: 8,
+            min_tours: 2,
         }
     }
 }
@@ -73,6 +76,14 @@ impl SweepSubGraphs {
         self
     }
 
+    /// Fewest tours an SG is closed with (default 2, at least 1), whatever its size: on
+    /// instances with long tours the size target alone would pair two tours, leaving the
+    /// sub-solver almost nothing to exchange; a larger minimum sizes SGs in tours there.
+    pub fn with_min_tours(mut self, tours: usize) -> Self {
+        self.min_tours = tours.max(1);
+        self
+    }
+
     /// Number of start tours in non-disjoint mode (default 8; each swept both ways).
     pub fn with_starts(mut self, starts: usize) -> Self {
         self.starts = starts.max(1);
@@ -91,18 +102,18 @@ impl SweepSubGraphs {
         let mut size = 0usize;
         for t in seq {
             let s = size as f64;
-            if current.len() >= 2 && (s > lo || s + sizes[t] as f64 > hi) {
+            if current.len() >= self.min_tours && (s > lo || s + sizes[t] as f64 > hi) {
                 groups.push(std::mem::take(&mut current));
                 size = 0;
             }
             current.push(t);
             size += sizes[t];
         }
-        if current.len() >= 2 || groups.is_empty() {
+        if current.len() >= self.min_tours || groups.is_empty() {
             if !current.is_empty() {
                 groups.push(current);
             }
-        } else if let Some(&t) = current.first() {
+        } else if !current.is_empty() {
             let weight = |g: &Vec<TourId>| g.iter().map(|&t| sizes[t]).sum::<usize>();
             let last = groups.len() - 1;
             let into = if weight(&groups[0]) < weight(&groups[last]) {
@@ -110,7 +121,7 @@ impl SweepSubGraphs {
             } else {
                 last
             };
-            groups[into].push(t);
+            groups[into].extend(current);
         }
         groups
     }

@@ -1,9 +1,13 @@
-//! Neighbour-restricted local search for small CVRPs: relocate, swap, 2-opt (intra-route)
-//! and 2-opt* (inter-route), each move creating an edge between a customer and one of its
-//! nearest neighbours; best move per pair, first improving pair, until a local optimum.
+//! Neighbour-restricted (granular) local search: relocate, swap, 2-opt (intra-route) and
+//! 2-opt* (inter-route), each move creating an edge between a customer and one of its nearest
+//! neighbours; best move per pair, first improving pair, until a local optimum. It runs on
+//! sub-instances (over a [`DistanceMatrix`](super::DistanceMatrix)) and on whole instances
+//! (distances on the fly), either in passes over all customers or from a work queue that only
+//! revisits the customers next to what a move changed.
 
-use super::matrix::DistanceMatrix;
+use super::matrix::Distances;
 use super::plan::Plan;
+use std::collections::VecDeque;
 
 /// Safety cap on improvement passes (a pass scans every customer's neighbours once).
 const MAX_PASSES: usize = 1000;
@@ -32,8 +36,8 @@ enum Move {
 }
 
 /// Local search state over one [`Plan`]: positions and prefix loads of every customer.
-pub(crate) struct LocalSearch<'a> {
-    m: &'a DistanceMatrix,
+pub(crate) struct LocalSearch<'a, D: Distances> {
+    m: &'a D,
     neighbours: &'a [Vec<u32>],
     k: usize,
     eps: f64,
@@ -51,15 +55,15 @@ fn next(route: &[u32], i: usize) -> u32 {
     if i + 1 < route.len() { route[i + 1] } else { 0 }
 }
 
-impl<'a> LocalSearch<'a> {
+impl<'a, D: Distances> LocalSearch<'a, D> {
     /// A local search using the first `k` entries of each customer's neighbour list
     /// (`neighbours[c - 1]`, closest first).
-    pub fn new(m: &'a DistanceMatrix, neighbours: &'a [Vec<u32>], k: usize) -> Self {
+    pub fn new(m: &'a D, neighbours: &'a [Vec<u32>], k: usize) -> Self {
         Self {
             m,
             neighbours,
             k,
-            eps: 1e-9 * m.max_dist().max(1.0),
+            eps: 1e-9 * m.scale().max(1.0),
             pos: vec![0; m.num_nodes()],
             prefix: Vec::new(),
         }
@@ -94,6 +98,58 @@ impl<'a> LocalSearch<'a> {
         }
         plan.refresh_edges(self.m);
         changed
+    }
+
+    /// Improves `plan` (every customer routed) from a work queue: customers are taken in the
+    /// order of `seeds` (duplicates ignored); after every applied move the customers whose
+    /// edges it changed are queued again. Ends when the queue is empty: no queued customer had
+    /// an improving move when it was last scanned (a move of another customer that only became
+    /// feasible through a load change elsewhere may remain). Returns the number of moves
+    /// applied; the plan's cost is recomputed.
+    pub fn run_queue(&mut self, plan: &mut Plan, seeds: &[u32]) -> u64 {
+        self.prefix.resize(plan.routes.len(), Vec::new());
+        for r in 0..plan.routes.len() {
+            self.refresh(plan, r);
+        }
+        let mut queued = vec![false; self.m.num_nodes()];
+        let mut queue = VecDeque::with_capacity(seeds.len());
+        let push = |queue: &mut VecDeque<u32>, queued: &mut [bool], c: u32| {
+            if c != 0 && !queued[c as usize] {
+                queued[c as usize] = true;
+                queue.push_back(c);
+            }
+        };
+        for &c in seeds {
+            push(&mut queue, &mut queued, c);
+        }
+        let mut moves = 0;
+        while let Some(u) = queue.pop_front() {
+            queued[u as usize] = false;
+            let nb = &self.neighbours[u as usize - 1];
+            for &v in &nb[..self.k.min(nb.len())] {
+                if let Some((mv, delta)) = self.best_move(plan, u, v)
+                    && delta < -self.eps
+                {
+                    let before = [self.around(plan, u), self.around(plan, v)];
+                    self.apply(plan, u, v, mv);
+                    plan.cost += delta;
+                    moves += 1;
+                    let after = [self.around(plan, u), self.around(plan, v)];
+                    for c in before.into_iter().chain(after).flatten() {
+                        push(&mut queue, &mut queued, c);
+                    }
+                }
+            }
+        }
+        plan.refresh_edges(self.m);
+        moves
+    }
+
+    /// `c` and its two route neighbours (0 stands for the depot).
+    fn around(&self, plan: &Plan, c: u32) -> [u32; 3] {
+        let route = &plan.routes[plan.route_of[c as usize] as usize];
+        let i = self.pos[c as usize] as usize;
+        [prev(route, i), c, next(route, i)]
     }
 
     /// Recomputes positions, route ids, prefix loads and load of route `r`.
@@ -269,6 +325,7 @@ impl<'a> LocalSearch<'a> {
 
 #[cfg(test)]
 mod tests {
+    use super::super::matrix::{DistanceMatrix, InstanceDistances};
     use super::*;
     use nalgebra::Point2;
     use nrr_core::{Instance, Metric};
@@ -304,6 +361,33 @@ mod tests {
             let mut again = plan.clone();
             assert!(!ls.run(&mut again, &order), "a local optimum stays put");
             assert_eq!(again.cost, plan.cost);
+        }
+    }
+
+    #[test]
+    fn queue_search_on_the_fly_distances_keeps_feasibility() {
+        for seed in 0..20 {
+            let inst = random_instance(60, seed);
+            let d = InstanceDistances::new(&inst);
+            let nb = DistanceMatrix::new(&inst).nearest_customers(10);
+            let routes: Vec<Vec<u32>> = (1..=60).map(|c| vec![c]).collect();
+            let mut plan = Plan::from_routes(&d, &routes);
+            let before = plan.cost;
+            let order: Vec<u32> = (1..=60).collect();
+            let mut ls = LocalSearch::new(&d, &nb, 10);
+            let moves = ls.run_queue(&mut plan, &order);
+            assert!(moves > 0 && plan.cost < before);
+            let sol = plan.to_solution();
+            sol.validate(&inst).unwrap();
+            assert!((sol.cost(&inst) - plan.cost).abs() < 1e-6);
+            // Passes over every customer find little or nothing left.
+            let mut again = plan.clone();
+            ls.run(&mut again, &order);
+            assert!(again.cost <= plan.cost && again.cost > 0.97 * plan.cost);
+            // A queue of nobody changes nothing.
+            let mut same = plan.clone();
+            assert_eq!(ls.run_queue(&mut same, &[]), 0);
+            assert_eq!(same.routes, plan.routes);
         }
     }
 }

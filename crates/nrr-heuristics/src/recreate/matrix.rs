@@ -90,16 +90,12 @@ impl DistanceMatrix {
 
     /// Depot-to-depot cost of a route (0 for an empty one).
     pub fn route_cost(&self, route: &[u32]) -> f64 {
-        let (Some(&first), Some(&last)) = (route.first(), route.last()) else {
-            return 0.0;
-        };
-        let inner: f64 = route.windows(2).map(|w| self.get(w[0], w[1])).sum();
-        self.get(0, first) + inner + self.get(last, 0)
+        Distances::route_cost(self, route)
     }
 
     /// Total demand of a route.
     pub fn route_load(&self, route: &[u32]) -> u32 {
-        route.iter().map(|&c| self.demand(c)).sum()
+        Distances::route_load(self, route)
     }
 
     /// The largest distance in the matrix (a scale for tolerances).
@@ -129,5 +125,94 @@ impl DistanceMatrix {
             out.push(all.clone());
         }
         out
+    }
+}
+
+/// What the plan and the local search read of an instance: distances, demands and capacity,
+/// from a [`DistanceMatrix`] on sub-instances or computed on the fly on whole instances.
+pub(crate) trait Distances {
+    /// Distance between nodes `i` and `j` (`0` is the depot).
+    fn get(&self, i: u32, j: u32) -> f64;
+    /// Demand of a node (0 for the depot).
+    fn demand(&self, node: u32) -> u32;
+    /// Vehicle capacity.
+    fn capacity(&self) -> u32;
+    /// Number of nodes, depot included.
+    fn num_nodes(&self) -> usize;
+    /// A distance scale for the tolerance of "improving" (about the largest distance).
+    fn scale(&self) -> f64;
+
+    /// Depot-to-depot cost of a route (0 for an empty one).
+    fn route_cost(&self, route: &[u32]) -> f64 {
+        let (Some(&first), Some(&last)) = (route.first(), route.last()) else {
+            return 0.0;
+        };
+        let inner: f64 = route.windows(2).map(|w| self.get(w[0], w[1])).sum();
+        self.get(0, first) + inner + self.get(last, 0)
+    }
+
+    /// Total demand of a route.
+    fn route_load(&self, route: &[u32]) -> u32 {
+        route.iter().map(|&c| self.demand(c)).sum()
+    }
+}
+
+impl Distances for DistanceMatrix {
+    #[inline]
+    fn get(&self, i: u32, j: u32) -> f64 {
+        DistanceMatrix::get(self, i, j)
+    }
+    #[inline]
+    fn demand(&self, node: u32) -> u32 {
+        DistanceMatrix::demand(self, node)
+    }
+    fn capacity(&self) -> u32 {
+        self.capacity
+    }
+    fn num_nodes(&self) -> usize {
+        self.nodes
+    }
+    fn scale(&self) -> f64 {
+        self.max_dist()
+    }
+}
+
+/// The distances of a whole instance, computed per lookup ([`Instance::dist`]): no matrix, so
+/// it serves instances of any size.
+pub(crate) struct InstanceDistances<'a> {
+    inst: &'a Instance,
+    scale: f64,
+}
+
+impl<'a> InstanceDistances<'a> {
+    /// Wraps `inst`; the scale is twice the largest depot distance (`O(n)`).
+    pub fn new(inst: &'a Instance) -> Self {
+        let scale = (1..inst.num_nodes() as u32)
+            .map(|c| inst.dist(0, c))
+            .fold(0.0, f64::max);
+        Self {
+            inst,
+            scale: 2.0 * scale,
+        }
+    }
+}
+
+impl Distances for InstanceDistances<'_> {
+    #[inline]
+    fn get(&self, i: u32, j: u32) -> f64 {
+        self.inst.dist(i, j)
+    }
+    #[inline]
+    fn demand(&self, node: u32) -> u32 {
+        self.inst.demand(node)
+    }
+    fn capacity(&self) -> u32 {
+        self.inst.capacity()
+    }
+    fn num_nodes(&self) -> usize {
+        self.inst.num_nodes()
+    }
+    fn scale(&self) -> f64 {
+        self.scale
     }
 }

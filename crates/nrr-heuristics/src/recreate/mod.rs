@@ -25,6 +25,10 @@ pub use matrix::DistanceMatrix;
 pub use polish::LocalSearchPolish;
 pub use subsolver::{IterationBudget, SisrRecreate};
 
+pub(crate) use local_search::LocalSearch;
+pub(crate) use matrix::InstanceDistances;
+pub(crate) use plan::Plan;
+
 use nrr_core::{Solution, SolverRng, SubProblem};
 use rand::{Rng, SeedableRng};
 use rayon::prelude::*;

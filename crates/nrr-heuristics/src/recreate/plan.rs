@@ -1,7 +1,7 @@
 //! The working solution of the recreate heuristics: routes over a [`DistanceMatrix`] with
 //! their loads, the route of every customer and the total cost, plus cheapest insertion.
 
-use super::matrix::DistanceMatrix;
+use super::matrix::{DistanceMatrix, Distances};
 use nrr_core::{Solution, SolverRng};
 use rand::Rng;
 
@@ -45,7 +45,7 @@ impl Clone for Plan {
 
 impl Plan {
     /// No routes, every customer unrouted.
-    pub fn empty(m: &DistanceMatrix) -> Self {
+    pub fn empty(m: &impl Distances) -> Self {
         Self {
             routes: Vec::new(),
             loads: Vec::new(),
@@ -56,7 +56,7 @@ impl Plan {
     }
 
     /// The plan of a solution's routes (assumed feasible).
-    pub fn from_routes(m: &DistanceMatrix, routes: &[Vec<u32>]) -> Self {
+    pub fn from_routes(m: &impl Distances, routes: &[Vec<u32>]) -> Self {
         let mut plan = Self::empty(m);
         for r in routes.iter().filter(|r| !r.is_empty()) {
             let id = plan.routes.len() as u32;
@@ -73,14 +73,14 @@ impl Plan {
 
     /// Recomputes the edge lengths of every route and the total cost (after routes were
     /// edited directly).
-    pub fn refresh_edges(&mut self, m: &DistanceMatrix) {
+    pub fn refresh_edges(&mut self, m: &impl Distances) {
         for r in 0..self.routes.len() {
             self.refresh_route_edges(m, r);
         }
         self.recompute_cost(m);
     }
 
-    fn refresh_route_edges(&mut self, m: &DistanceMatrix, r: usize) {
+    fn refresh_route_edges(&mut self, m: &impl Distances, r: usize) {
         let (route, edges) = (&self.routes[r], &mut self.edges[r]);
         edges.clear();
         if route.is_empty() {
@@ -94,7 +94,7 @@ impl Plan {
     }
 
     /// Recomputes the total cost from the matrix (drops accumulated rounding noise).
-    pub fn recompute_cost(&mut self, m: &DistanceMatrix) {
+    pub fn recompute_cost(&mut self, m: &impl Distances) {
         self.cost = self.routes.iter().map(|r| m.route_cost(r)).sum();
     }
 
