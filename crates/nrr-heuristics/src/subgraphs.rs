@@ -468,6 +468,30 @@ mod tests {
     }
 
     #[test]
+    fn min_tours_sizes_sgs_in_tours_when_tours_are_long() {
+        // 23 tours of 120 customers: the 200-customer target alone pairs them.
+        let (problem, state) = sectors(23, 120);
+        let mut rng = SolverRng::seed_from_u64(5);
+        let by_size = SweepSubGraphs::default().with_target(200);
+        let pairs = by_size.clone().build(&problem, &state, &mut rng);
+        assert!(pairs.iter().all(|g| g.tours().len() <= 3));
+        let mut by_tours = by_size.with_min_tours(5);
+        let sgs = by_tours.build(&problem, &state, &mut rng);
+        let mut count = [0; 23];
+        for g in &sgs {
+            assert!((5..10).contains(&g.tours().len()), "{:?}", g.tours());
+            for &t in g.tours() {
+                count[t] += 1;
+            }
+        }
+        assert!(count.iter().all(|&c| c == 1), "a partition: {count:?}");
+        // 23 = 4 × 5 + 3: the short leftover joins a neighbour whole.
+        let groups = by_tours.group(0..23, &[120; 23]);
+        let lens: Vec<usize> = groups.iter().map(Vec::len).collect();
+        assert_eq!(lens, vec![5, 5, 5, 8]);
+    }
+
+    #[test]
     fn tour_knn_takes_nearest_tours() {
         let (problem, state) = sectors(40, 10);
         let mut rng = SolverRng::seed_from_u64(4);
