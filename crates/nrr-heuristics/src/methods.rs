@@ -29,7 +29,7 @@ pub enum Method {
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
     /// improved by a granular local search over the whole instance, disjoint sweep SGs
-    /// (200 customers, at least 10 tours), potential scores, disjoint selection (16),
+    /// (200 customers, at least 16 tours), potential scores, disjoint selection (16),
     /// simulated annealing.
     NrrHeuristic,
 }
@@ -95,11 +95,11 @@ pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
 /// Fewest tours per SG of `nrr-heuristic` (SGs are sized in tours where tours are long). With
 /// the 200-customer target alone, Flanders2 (30,000 customers, ~117 per tour) got SGs of two
 /// tours, between which the sub-solver can exchange little: 6.80 % gap in 60 s (2 threads).
-/// At least 4 / 6 / 10 tours: 5.62 / 5.01 / 4.07 % (the last with 50 SISR iterations per
-/// customer); Brussels2 (~88 per tour) 8.16 → 3.71 %, Flanders1 (~29 per tour) 1.73 → 1.63 %.
-/// X instances have at most ~25 customers per tour, so 200 customers hold 8 or more tours and
-/// their SGs barely change.
-pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 10;
+/// At least 4 / 6 / 10 / 16 / 24 tours: 5.62 / 5.01 / 4.07 / 3.49 / 3.75 %; Brussels2 (~88
+/// per tour) 8.16 % with 2, 3.71 / 2.99 / 3.27 % with 10 / 16 / 24; Leuven2 (~87 per tour)
+/// 2.73 / 2.50 % with 10 / 16. On X instances (at most ~25 customers per tour) only SGs of
+/// instances with more than 12.5 customers per tour grow (`docs/benchmarks.md`).
+pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 16;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
