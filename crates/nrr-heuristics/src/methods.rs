@@ -101,6 +101,12 @@ pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
 /// instances with more than 12.5 customers per tour grow (`docs/benchmarks.md`).
 pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 16;
 
+/// Largest SG of `nrr-heuristic` that the tour minimum may build, in customers: the sub-solver's
+/// distance matrix of a 4,000-customer SG takes 128 MB (one per thread at a time), so tours of
+/// thousands of customers cannot make it grow without bound. No instance measured here reaches
+/// it (Flanders2's 16-tour SGs hold ~1,900 customers).
+pub const NRR_HEURISTIC_SG_MAX_CUSTOMERS: usize = 4000;
+
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
 pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
@@ -141,7 +147,8 @@ pub fn engine(method: Method, problem: &Problem) -> Option<Engine<'_>> {
                 .with_subgraphs(Box::new(
                     SweepSubGraphs::default()
                         .with_target(NRR_HEURISTIC_SG_TARGET)
-                        .with_min_tours(NRR_HEURISTIC_SG_MIN_TOURS),
+                        .with_min_tours(NRR_HEURISTIC_SG_MIN_TOURS)
+                        .with_max_customers(NRR_HEURISTIC_SG_MAX_CUSTOMERS),
                 ))
                 .with_scorer(Box::new(PotentialScorer::default()))
                 .with_selector(Box::new(Disjoint::default()))

@@ -23,12 +23,14 @@ const BRUTE_FORCE_TOURS: usize = 128;
 /// it holds at least `min_tours` tours (default 2) and either its size exceeds
 /// `(1 − tol) · n_target` or the next tour would push it past `(1 + tol) · n_target`
 /// (`tol = 0.15`, `n_target = 100`, as in the reference). An SG with fewer tours therefore
-/// always takes the next tour, even if that overshoots the upper bound.
+/// takes the next tour, even if that overshoots the upper bound, unless it has 2 tours or more
+/// and the next one would take it past `max_customers` (default: no limit).
 ///
 /// - **Disjoint** (default): one forward sweep from a random start tour partitions all tours
 ///   into pairwise disjoint SGs. A leftover of fewer than `min_tours` tours at the end of the
 ///   sweep is merged into the smaller of its two angular neighbours (the last or the first
-///   SG), a larger leftover is kept as its own (possibly small) SG.
+///   SG) unless that would pass `max_customers` with a leftover of 2 or more tours; any other
+///   leftover is kept as its own (possibly small) SG.
 /// - **Non-disjoint**: the same sweep from `starts` (default 8) start tours spread evenly
 ///   around the circle (random offset), each in both directions; duplicate SGs (same
 ///   [`SubGraph::key`]) are removed.
@@ -41,6 +43,7 @@ pub struct SweepSubGraphs {
     disjoint: bool,
     starts: usize,
     min_tours: usize,
+    max_customers: usize,
 }
 
 impl Default for SweepSubGraphs {
@@ -53,6 +56,7 @@ impl Default for SweepSubGraphs {
             disjoint: true,
             starts: 8,
             min_tours: 2,
+            max_customers: usize::MAX,
         }
     }
 }
@@ -84,6 +88,15 @@ impl SweepSubGraphs {
         self
     }
 
+    /// Largest SG in customers that the tour minimum may build (default: no limit): an SG of
+    /// at least 2 tours is closed before a tour that would take it past this size, whatever
+    /// [`Self::with_min_tours`] asks. Sub-solvers keep an `SG²` distance matrix, so this bounds
+    /// their memory on instances with very long tours.
+    pub fn with_max_customers(mut self, customers: usize) -> Self {
+        self.max_customers = customers.max(1);
+        self
+    }
+
     /// Number of start tours in non-disjoint mode (default 8; each swept both ways).
     pub fn with_starts(mut self, starts: usize) -> Self {
         self.starts = starts.max(1);
@@ -102,25 +115,31 @@ impl SweepSubGraphs {
         let mut size = 0usize;
         for t in seq {
             let s = size as f64;
-            if current.len() >= self.min_tours && (s > lo || s + sizes[t] as f64 > hi) {
+            let full = current.len() >= 2 && size + sizes[t] > self.max_customers;
+            if full || current.len() >= self.min_tours && (s > lo || s + sizes[t] as f64 > hi) {
                 groups.push(std::mem::take(&mut current));
                 size = 0;
             }
             current.push(t);
             size += sizes[t];
         }
-        if current.len() >= self.min_tours || groups.is_empty() {
-            if !current.is_empty() {
-                groups.push(current);
-            }
-        } else if !current.is_empty() {
-            let weight = |g: &Vec<TourId>| g.iter().map(|&t| sizes[t]).sum::<usize>();
-            let last = groups.len() - 1;
-            let into = if weight(&groups[0]) < weight(&groups[last]) {
-                0
-            } else {
-                last
-            };
+        if current.is_empty() {
+            return groups;
+        }
+        let weight = |g: &[TourId]| g.iter().map(|&t| sizes[t]).sum::<usize>();
+        let Some(last) = groups.len().checked_sub(1) else {
+            groups.push(current);
+            return groups;
+        };
+        let into = if weight(&groups[0]) < weight(&groups[last]) {
+            0
+        } else {
+            last
+        };
+        let too_big = weight(&groups[into]) + weight(&current) > self.max_customers;
+        if current.len() >= self.min_tours || (current.len() >= 2 && too_big) {
+            groups.push(current);
+        } else {
             groups[into].extend(current);
         }
         groups
@@ -489,6 +508,10 @@ mod tests {
         let groups = by_tours.group(0..23, &[120; 23]);
         let lens: Vec<usize> = groups.iter().map(Vec::len).collect();
         assert_eq!(lens, vec![5, 5, 5, 8]);
+        // A size cap closes SGs before the tour minimum is reached.
+        let capped = by_tours.with_max_customers(400).group(0..23, &[120; 23]);
+        let lens: Vec<usize> = capped.iter().map(Vec::len).collect();
+        assert_eq!(lens, [vec![3; 7], vec![2]].concat());
     }
 
     #[test]
