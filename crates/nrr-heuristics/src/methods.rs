@@ -107,6 +107,12 @@ pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 16;
 /// it (Flanders2's 16-tour SGs hold ~1,900 customers).
 pub const NRR_HEURISTIC_SG_MAX_CUSTOMERS: usize = 4000;
 
+/// Share of the customers up to which the tour minimum may grow an SG of `nrr-heuristic`
+/// (1/8). With 16 tours everywhere, X-n513-k21 (21 tours of 24) became one or two SGs and went
+/// from 0.35 % to 1.60 % at 30 s; with this cap no X instance (n ≤ 1,000) gets SGs beyond the
+/// size target, while Flanders2 (cap 3,750) and Brussels2 (2,000) keep their 16 tours.
+pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
+
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
 pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
@@ -148,7 +154,8 @@ pub fn engine(method: Method, problem: &Problem) -> Option<Engine<'_>> {
                     SweepSubGraphs::default()
                         .with_target(NRR_HEURISTIC_SG_TARGET)
                         .with_min_tours(NRR_HEURISTIC_SG_MIN_TOURS)
-                        .with_max_customers(NRR_HEURISTIC_SG_MAX_CUSTOMERS),
+                        .with_max_customers(NRR_HEURISTIC_SG_MAX_CUSTOMERS)
+                        .with_max_share(NRR_HEURISTIC_SG_MAX_SHARE),
                 ))
                 .with_scorer(Box::new(PotentialScorer::default()))
                 .with_selector(Box::new(Disjoint::default()))

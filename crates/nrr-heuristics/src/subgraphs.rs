@@ -44,6 +44,7 @@ pub struct SweepSubGraphs {
     starts: usize,
     min_tours: usize,
     max_customers: usize,
+    max_share: f64,
 }
 
 impl Default for SweepSubGraphs {
@@ -57,6 +58,7 @@ impl Default for SweepSubGraphs {
             starts: 8,
             min_tours: 2,
             max_customers: usize::MAX,
+            max_share: 1.0,
         }
     }
 }
@@ -97,6 +99,15 @@ impl SweepSubGraphs {
         self
     }
 
+    /// Share of the instance's customers up to which the tour minimum may grow an SG past its
+    /// size target (default 1: no limit). At `1/8`, an instance keeps about 8 SGs or more: on
+    /// X instances of 500–1,000 customers the tour minimum then never applies and their SGs
+    /// stay at the size target, while 30,000 customers allow SGs of up to 3,750.
+    pub fn with_max_share(mut self, share: f64) -> Self {
+        self.max_share = share.clamp(0.0, 1.0);
+        self
+    }
+
     /// Number of start tours in non-disjoint mode (default 8; each swept both ways).
     pub fn with_starts(mut self, starts: usize) -> Self {
         self.starts = starts.max(1);
@@ -110,13 +121,18 @@ impl SweepSubGraphs {
             target * (1.0 - self.tolerance),
             target * (1.0 + self.tolerance),
         );
+        // The tour minimum may grow an SG up to this size, the size target always.
+        let total: usize = sizes.iter().sum();
+        let grow_cap = (self.max_share * total as f64).max(hi);
         let mut groups: Vec<Vec<TourId>> = Vec::new();
         let mut current: Vec<TourId> = Vec::new();
         let mut size = 0usize;
         for t in seq {
-            let s = size as f64;
+            let (s, next) = (size as f64, sizes[t] as f64);
             let full = current.len() >= 2 && size + sizes[t] > self.max_customers;
-            if full || current.len() >= self.min_tours && (s > lo || s + sizes[t] as f64 > hi) {
+            let enough =
+                current.len() >= self.min_tours || (current.len() >= 2 && s + next > grow_cap);
+            if full || enough && (s > lo || s + next > hi) {
                 groups.push(std::mem::take(&mut current));
                 size = 0;
             }
@@ -136,7 +152,8 @@ impl SweepSubGraphs {
         } else {
             last
         };
-        let too_big = weight(&groups[into]) + weight(&current) > self.max_customers;
+        let merged = weight(&groups[into]) + weight(&current);
+        let too_big = merged > self.max_customers || merged as f64 > grow_cap;
         if current.len() >= self.min_tours || (current.len() >= 2 && too_big) {
             groups.push(current);
         } else {
@@ -494,7 +511,7 @@ mod tests {
         let by_size = SweepSubGraphs::default().with_target(200);
         let pairs = by_size.clone().build(&problem, &state, &mut rng);
         assert!(pairs.iter().all(|g| g.tours().len() <= 3));
-        let mut by_tours = by_size.with_min_tours(5);
+        let mut by_tours = by_size.clone().with_min_tours(5);
         let sgs = by_tours.build(&problem, &state, &mut rng);
         let mut count = [0; 23];
         for g in &sgs {
@@ -512,6 +529,14 @@ mod tests {
         let capped = by_tours.with_max_customers(400).group(0..23, &[120; 23]);
         let lens: Vec<usize> = capped.iter().map(Vec::len).collect();
         assert_eq!(lens, [vec![3; 7], vec![2]].concat());
+        // So does a share of the instance: 23 × 120 / 8 = 345 customers, below 3 tours.
+        let shared = by_size.with_min_tours(5).with_max_share(0.125);
+        let lens: Vec<usize> = shared
+            .group(0..23, &[120; 23])
+            .iter()
+            .map(Vec::len)
+            .collect();
+        assert_eq!(lens, [vec![2; 10], vec![3]].concat());
     }
 
     #[test]
