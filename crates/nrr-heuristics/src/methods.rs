@@ -29,8 +29,8 @@ pub enum Method {
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
     /// improved by a granular local search over the whole instance, disjoint sweep SGs
-    /// (200 customers, at least 16 tours), potential scores, disjoint selection (16),
-    /// simulated annealing.
+    /// (200 customers; at least 16 tours up to 1/8 of the customers), potential scores,
+    /// disjoint selection (16), simulated annealing.
     NrrHeuristic,
 }
 
@@ -97,8 +97,8 @@ pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
 /// tours, between which the sub-solver can exchange little: 6.80 % gap in 60 s (2 threads).
 /// At least 4 / 6 / 10 / 16 / 24 tours: 5.62 / 5.01 / 4.07 / 3.49 / 3.75 %; Brussels2 (~88
 /// per tour) 8.16 % with 2, 3.71 / 2.99 / 3.27 % with 10 / 16 / 24; Leuven2 (~87 per tour)
-/// 2.73 / 2.50 % with 10 / 16. On X instances (at most ~25 customers per tour) only SGs of
-/// instances with more than 12.5 customers per tour grow (`docs/benchmarks.md`).
+/// 2.73 / 2.50 % with 10 / 16 (`docs/benchmarks.md`). Limited by
+/// [`NRR_HEURISTIC_SG_MAX_SHARE`] and [`NRR_HEURISTIC_SG_MAX_CUSTOMERS`].
 pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 16;
 
 /// Largest SG of `nrr-heuristic` that the tour minimum may build, in customers: the sub-solver's
