@@ -72,7 +72,6 @@ impl GranularSearch {
         // A queue round ends when no queued customer had a move left; moves that a load
         // change elsewhere made feasible are found by the next round over everybody.
         while ls.run_queue(&mut plan, &order) > 0 {}
-        plan.recompute_cost(&d);
         if plan.cost < before {
             plan.to_solution()
         } else {

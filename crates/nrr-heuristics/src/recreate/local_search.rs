@@ -72,10 +72,7 @@ impl<'a, D: Distances> LocalSearch<'a, D> {
     /// Improves `plan` (every customer routed) until no move improves; customers are scanned
     /// in `order`. Returns whether anything changed. The plan's cost is recomputed.
     pub fn run(&mut self, plan: &mut Plan, order: &[u32]) -> bool {
-        self.prefix.resize(plan.routes.len(), Vec::new());
-        for r in 0..plan.routes.len() {
-            self.refresh(plan, r);
-        }
+        self.refresh_all(plan);
         let mut changed = false;
         for _ in 0..MAX_PASSES {
             let mut improved = false;
@@ -107,10 +104,7 @@ impl<'a, D: Distances> LocalSearch<'a, D> {
     /// feasible through a load change elsewhere may remain). Returns the number of moves
     /// applied; the plan's cost is recomputed.
     pub fn run_queue(&mut self, plan: &mut Plan, seeds: &[u32]) -> u64 {
-        self.prefix.resize(plan.routes.len(), Vec::new());
-        for r in 0..plan.routes.len() {
-            self.refresh(plan, r);
-        }
+        self.refresh_all(plan);
         let mut queued = vec![false; self.m.num_nodes()];
         let mut queue = VecDeque::with_capacity(seeds.len());
         let push = |queue: &mut VecDeque<u32>, queued: &mut [bool], c: u32| {
@@ -143,6 +137,14 @@ impl<'a, D: Distances> LocalSearch<'a, D> {
         }
         plan.refresh_edges(self.m);
         moves
+    }
+
+    /// Positions, route ids, prefix loads and loads of every route, before a search starts.
+    fn refresh_all(&mut self, plan: &mut Plan) {
+        self.prefix.resize(plan.routes.len(), Vec::new());
+        for r in 0..plan.routes.len() {
+            self.refresh(plan, r);
+        }
     }
 
     /// `c` and its two route neighbours (0 stands for the depot).
