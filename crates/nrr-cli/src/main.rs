@@ -5,6 +5,7 @@ use clap::{Parser, Subcommand};
 mod bench;
 mod generate;
 mod plot;
+mod sg_data;
 mod solve;
 
 /// Neural Ruin Recreate: a CVRP solver for 100 to 30,000 customers.
@@ -25,6 +26,9 @@ enum Command {
     Bench(bench::Args),
     /// Draw SVG pictures: a solution's routes, run trajectories, per-instance gaps.
     Plot(plot::Args),
+    /// Label every candidate sub-graph of sampled iterations with the improvement its
+    /// recreation achieves: training data for the neural scoring function (`.npz`).
+    SgData(sg_data::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -34,6 +38,7 @@ fn main() -> std::process::ExitCode {
         Command::Solve(args) => solve::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Plot(args) => plot::run(args),
+        Command::SgData(args) => sg_data::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

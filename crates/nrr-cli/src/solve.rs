@@ -10,7 +10,7 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
 mod neural;
-use neural::{NeuralArgs, SolveMethod, solve};
+use neural::{NeuralArgs, ScorerArgs, SolveMethod, solve};
 
 /// Arguments of `nrr solve`.
 #[derive(clap::Args, Debug)]
@@ -29,6 +29,8 @@ pub struct Args {
     /// Method: savings, sweep, rr, nrr-heuristic or nrr (POMO recreate).
     #[arg(long, default_value = "nrr-heuristic")]
     method: SolveMethod,
+    #[command(flatten)]
+    scorer: ScorerArgs,
     #[command(flatten)]
     neural: NeuralArgs,
     /// Write the best solution as a CVRPLIB `.sol` file.
@@ -58,6 +60,8 @@ struct Summary<'a> {
     bks: Option<f64>,
     gap_percent: Option<f64>,
     interrupted: bool,
+    /// Seconds the engine spent scoring SGs (included in `seconds`).
+    score_seconds: f64,
     solution_file: Option<&'a Path>,
     /// Seconds from the start of the command to the start of the engine (reading the file,
     /// neighbour lists, loading a model).
@@ -120,6 +124,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let result = solve(
         args.method,
         &args.neural,
+        &args.scorer,
         &problem,
         Stop::any(rules),
         args.seed,
@@ -172,6 +177,7 @@ fn summarise<'a>(
         bks,
         gap_percent: bks.map(|b| 100.0 * (result.cost - b) / b),
         interrupted: interrupted.load(Ordering::Relaxed),
+        score_seconds: result.stats.time_score.as_secs_f64(),
         solution_file: args.out.as_deref(),
         setup_seconds: setup.as_secs_f64(),
         peak_rss_kib: peak_rss_kib(),

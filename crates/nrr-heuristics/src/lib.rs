@@ -14,7 +14,7 @@ pub mod scoring;
 pub mod subgraphs;
 pub mod sweep;
 pub use savings::Savings;
-pub use scoring::{PotentialScorer, RandomScorer};
+pub use scoring::{PotentialScorer, RandomScorer, SgSignals};
 pub use subgraphs::{AddNn, AddNnRule, SweepSubGraphs, TourKnn};
 pub use sweep::{Sweep, SweepDirection};
 pub mod methods;

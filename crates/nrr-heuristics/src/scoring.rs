@@ -32,7 +32,17 @@ struct TourMemo {
     radial: f64,
     /// Iteration the tour first appeared, `None` for tours of a start or restart solution.
     first_seen: Option<u64>,
+    /// Iteration the tour was first seen, start solutions included.
+    born: u64,
     last_seen: u64,
+}
+
+/// What one call of the potential scorer knows about a tour of the current solution.
+#[derive(Debug, Clone, Copy)]
+struct TourInfo {
+    radial: f64,
+    fresh: bool,
+    born: u64,
 }
 
 /// What the potential scorer remembers about an SG (by [`SubGraph::key`]).
@@ -150,7 +160,7 @@ impl PotentialScorer {
         problem: &Problem,
         state: &WorkingSolution,
         iteration: u64,
-    ) -> Vec<(f64, bool)> {
+    ) -> Vec<TourInfo> {
         let inst = problem.instance();
         let mut new = Vec::new();
         let mut info = Vec::with_capacity(state.tours().len());
@@ -161,6 +171,7 @@ impl PotentialScorer {
                 TourMemo {
                     radial: 2.0 * sum / tour.len().max(1) as f64,
                     first_seen: Some(iteration),
+                    born: iteration,
                     last_seen: iteration,
                 }
             });
@@ -168,7 +179,11 @@ impl PotentialScorer {
             let fresh = memo
                 .first_seen
                 .is_some_and(|f| iteration < f + self.fresh_window);
-            info.push((memo.radial, fresh));
+            info.push(TourInfo {
+                radial: memo.radial,
+                fresh,
+                born: memo.born,
+            });
         }
         // Mostly new tours: a start or restart solution, not a local change.
         if 2 * new.len() > state.tours().len() {
@@ -176,7 +191,7 @@ impl PotentialScorer {
                 if let Some(m) = self.tours.get_mut(&state.tour(t).key()) {
                     m.first_seen = None;
                 }
-                info[t].1 = false;
+                info[t].fresh = false;
             }
         }
         if self.tours.len() > 4 * state.tours().len() + 1024 {
@@ -185,6 +200,96 @@ impl PotentialScorer {
         }
         info
     }
+}
+
+/// The raw signals the potential scorer combines, per SG (also the hand-made features of
+/// learned scorers, see `nrr_neural::NsfScorer`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SgSignals {
+    /// `ρ_g = Σ c_t / Σ r_t`, the SG's cost over its radial-trip cost (`≥ 1` on metric
+    /// instances; large = much lateral travel).
+    pub rho: f64,
+    /// Share of the SG's customers in tours first seen less than `fresh_window` iterations ago.
+    pub fresh_share: f64,
+    /// `min(1, s_g / 4)`, the decayed count of earlier calls that offered this very SG.
+    pub staleness: f64,
+    /// 1 when the SG's load fits in fewer vehicles than it has tours, else 0.
+    pub slack: f64,
+    /// Customer-weighted mean age of the SG's tours in iterations (tours of a start or
+    /// restart solution count from iteration 0).
+    pub mean_age: f64,
+}
+
+impl PotentialScorer {
+    /// The signals of every SG of `state` at `iteration`, updating the scorer's memories (tour
+    /// first-seen iterations, SG offer counts) exactly as [`Scorer::score`] does.
+    pub fn signals(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        iteration: u64,
+    ) -> Vec<SgSignals> {
+        let info = self.observe_tours(problem, state, iteration);
+        let capacity = problem.instance().capacity() as u64;
+        let signals = subgraphs
+            .iter()
+            .map(|g| {
+                let (mut cost, mut radial, mut fresh, mut load) = (0.0, 0.0, 0usize, 0u64);
+                let mut age = 0.0;
+                for &t in g.tours() {
+                    let tour = state.tour(t);
+                    cost += tour.cost();
+                    radial += info[t].radial;
+                    load += tour.load();
+                    if info[t].fresh {
+                        fresh += tour.len();
+                    }
+                    age += tour.len() as f64 * iteration.saturating_sub(info[t].born) as f64;
+                }
+                let rho = if radial > 0.0 { cost / radial } else { 1.0 };
+                let customers = g.num_customers().max(1) as f64;
+                let memo = self.sgs.entry(g.key()).or_insert(SgMemo {
+                    count: 0.0,
+                    last_seen: iteration,
+                });
+                let since = iteration.saturating_sub(memo.last_seen) as f64;
+                let earlier = memo.count * (-since / self.half_life).exp2();
+                memo.count = earlier + 1.0;
+                memo.last_seen = iteration;
+                let vehicles = load.div_ceil(capacity) as usize;
+                SgSignals {
+                    rho,
+                    fresh_share: fresh as f64 / customers,
+                    staleness: (earlier / 4.0).min(1.0),
+                    slack: f64::from(u8::from(vehicles < g.tours().len())),
+                    mean_age: age / customers,
+                }
+            })
+            .collect();
+        if self.sgs.len() > 4 * subgraphs.len() + 1024 {
+            let keep = (8.0 * self.half_life) as u64;
+            self.sgs.retain(|_, m| m.last_seen + keep >= iteration);
+        }
+        signals
+    }
+}
+
+/// `(ρ − mean) / std` of each SG's `ρ` over the SGs of one call (0 when all are equal).
+pub fn standardised_rho(signals: &[SgSignals]) -> Vec<f64> {
+    let n = signals.len().max(1) as f64;
+    let mean = signals.iter().map(|s| s.rho).sum::<f64>() / n;
+    let std = (signals.iter().map(|s| (s.rho - mean).powi(2)).sum::<f64>() / n).sqrt();
+    signals
+        .iter()
+        .map(|s| {
+            if std > 1e-12 {
+                (s.rho - mean) / std
+            } else {
+                0.0
+            }
+        })
+        .collect()
 }
 
 impl Scorer for PotentialScorer {
@@ -200,63 +305,15 @@ impl Scorer for PotentialScorer {
         context: ScoreContext,
         rng: &mut SolverRng,
     ) -> Vec<f64> {
-        let iteration = context.iteration;
-        let info = self.observe_tours(problem, state, iteration);
-        let capacity = problem.instance().capacity() as u64;
-        struct Raw {
-            rho: f64,
-            mix: f64,
-            stale: f64,
-            slack: f64,
-        }
-        let raw: Vec<Raw> = subgraphs
+        let signals = self.signals(problem, state, subgraphs, context.iteration);
+        let z = standardised_rho(&signals);
+        signals
             .iter()
-            .map(|g| {
-                let (mut cost, mut radial, mut fresh, mut load) = (0.0, 0.0, 0usize, 0u64);
-                for &t in g.tours() {
-                    let tour = state.tour(t);
-                    cost += tour.cost();
-                    radial += info[t].0;
-                    load += tour.load();
-                    if info[t].1 {
-                        fresh += tour.len();
-                    }
-                }
-                let rho = if radial > 0.0 { cost / radial } else { 1.0 };
-                let p = fresh as f64 / g.num_customers().max(1) as f64;
-                let memo = self.sgs.entry(g.key()).or_insert(SgMemo {
-                    count: 0.0,
-                    last_seen: iteration,
-                });
-                let age = iteration.saturating_sub(memo.last_seen) as f64;
-                let earlier = memo.count * (-age / self.half_life).exp2();
-                memo.count = earlier + 1.0;
-                memo.last_seen = iteration;
-                let vehicles = load.div_ceil(capacity) as usize;
-                Raw {
-                    rho,
-                    mix: 4.0 * p * (1.0 - p),
-                    stale: (earlier / 4.0).min(1.0),
-                    slack: f64::from(u8::from(vehicles < g.tours().len())),
-                }
-            })
-            .collect();
-        if self.sgs.len() > 4 * subgraphs.len() + 1024 {
-            let keep = (8.0 * self.half_life) as u64;
-            self.sgs.retain(|_, m| m.last_seen + keep >= iteration);
-        }
-        let n = raw.len().max(1) as f64;
-        let mean = raw.iter().map(|r| r.rho).sum::<f64>() / n;
-        let std = (raw.iter().map(|r| (r.rho - mean).powi(2)).sum::<f64>() / n).sqrt();
-        raw.iter()
-            .map(|r| {
-                let z = if std > 1e-12 {
-                    (r.rho - mean) / std
-                } else {
-                    0.0
-                };
-                self.w_geo * z + self.w_mix * r.mix - self.w_stale * r.stale
-                    + self.w_slack * r.slack
+            .zip(z)
+            .map(|(s, z)| {
+                let p = s.fresh_share;
+                self.w_geo * z + self.w_mix * 4.0 * p * (1.0 - p) - self.w_stale * s.staleness
+                    + self.w_slack * s.slack
                     + self.w_noise * rng.random::<f64>()
             })
             .collect()

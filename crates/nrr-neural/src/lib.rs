@@ -7,6 +7,8 @@
 //!   sub-graph is mapped into the unit square, decoded by greedy multi-start (or sampled)
 //!   rollouts, optionally on its 8 symmetric copies, and the cheapest rollout under the real
 //!   metric replaces the sub-graph's tours when it is cheaper;
+//! - [`NsfScorer`] implements [`nrr_core::Scorer`] with a trained neural scoring function
+//!   ([`nsf`]: node encoder once per instance, SG head per iteration);
 //! - [`methods`] assembles the paper's `nrr` configuration around it.
 //!
 //! Inference runs through the `ort` crate on one of two backends chosen at run time
@@ -25,6 +27,7 @@ mod backend;
 mod error;
 pub mod methods;
 mod model;
+pub mod nsf;
 mod recreate;
 mod rollout;
 
@@ -33,5 +36,6 @@ pub use error::{NeuralError, Result};
 pub use model::{
     DECODER_INPUTS, DECODER_OUTPUTS, ENCODER_INPUTS, ENCODER_OUTPUTS, ModelInfo, PomoModel,
 };
+pub use nsf::{NsfModel, NsfScorer, ScorerKind};
 pub use recreate::{PomoRecreate, augment8, to_frame, tour_to_solution};
 pub use rollout::{Decoding, FrameInstance, RolloutStats, Tour};

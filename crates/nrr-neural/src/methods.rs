@@ -1,16 +1,20 @@
 //! The `nrr` configuration: the paper's NRR loop with POMO as the recreate step.
 //!
-//! Savings init, disjoint sweep SGs, potential scores (the paper's neural scoring function is
-//! not trained yet), disjoint selection of 16 SGs recreated in one batch by [`PomoRecreate`],
+//! Savings init, disjoint sweep SGs, potential scores (the shipped neural scoring function was
+//! trained on the SISR sub-solver's improvements, not POMO's; see [`scorer`]), disjoint selection of 16 SGs recreated in one batch by [`PomoRecreate`],
 //! simulated annealing with the restart rule of the heuristic methods. It lives here rather
 //! than in `nrr_heuristics::methods` because that crate cannot depend on this one.
 
+use crate::backend::Backend;
+use crate::error::Result;
+use crate::nsf::{NsfModel, NsfScorer, ScorerKind};
 use crate::recreate::PomoRecreate;
 use nrr_core::select::Disjoint;
-use nrr_core::{Engine, Problem};
+use nrr_core::{Engine, Problem, Scorer};
+use std::path::Path;
 use nrr_heuristics::accept::SimulatedAnnealing;
 use nrr_heuristics::methods::RESTART;
-use nrr_heuristics::{PotentialScorer, Savings, SweepSubGraphs};
+use nrr_heuristics::{PotentialScorer, RandomScorer, Savings, SweepSubGraphs};
 
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
@@ -31,4 +35,19 @@ pub fn engine_with_target(problem: &Problem, recreate: PomoRecreate, target: usi
         .with_recreate(Box::new(recreate))
         .with_acceptance(Box::new(SimulatedAnnealing::default()))
         .with_restart(Some(RESTART))
+}
+
+/// The scorer of `kind`; `nsf_model` (a path prefix, see [`NsfModel::load`]) and `backend` are
+/// used by [`ScorerKind::Nsf`] only. Give it to any loop method's engine with
+/// [`Engine::with_scorer`].
+pub fn scorer(
+    kind: ScorerKind,
+    nsf_model: &Path,
+    backend: &Backend,
+) -> Result<Box<dyn Scorer + 'static>> {
+    Ok(match kind {
+        ScorerKind::Random => Box::new(RandomScorer),
+        ScorerKind::Potential => Box::new(PotentialScorer::default()),
+        ScorerKind::Nsf => Box::new(NsfScorer::new(NsfModel::load(nsf_model, backend)?)),
+    })
 }

@@ -103,14 +103,14 @@ struct RawTensors {
 }
 
 #[derive(Deserialize)]
-struct RawGraph {
-    inputs: Vec<RawTensor>,
-    outputs: Vec<RawTensor>,
+pub(crate) struct RawGraph {
+    pub(crate) inputs: Vec<RawTensor>,
+    pub(crate) outputs: Vec<RawTensor>,
 }
 
 #[derive(Deserialize, Clone)]
-struct RawTensor {
-    name: String,
+pub(crate) struct RawTensor {
+    pub(crate) name: String,
     dtype: String,
     /// Each dimension is a number (fixed) or a string (symbolic).
     shape: Vec<serde_json::Value>,
@@ -202,20 +202,7 @@ impl PomoModel {
         check_meta_names(&json, &raw)?;
 
         let env = environment(backend)?;
-        let session = |path: &Path| -> Result<Session> {
-            let mut builder = Session::builder(&env)?
-                .with_optimization_level(GraphOptimizationLevel::Level3)
-                .map_err(ort::Error::from)?;
-            if backend.is_onnxruntime() {
-                // Measured: one intra-op thread beats two on this 2-core machine.
-                builder = builder
-                    .with_intra_threads(1)
-                    .map_err(ort::Error::from)?
-                    .with_inter_threads(1)
-                    .map_err(ort::Error::from)?;
-            }
-            Ok(builder.commit_from_file(path)?)
-        };
+        let session = |path: &Path| open_session(&env, backend, path);
         let encoder = session(&enc_path)?;
         let decoder = session(&dec_path)?;
         check_session("encoder", &enc_path, &encoder, &raw.tensors.encoder)?;
@@ -380,12 +367,40 @@ impl PomoModel {
     }
 }
 
+/// A session of the graph at `path` on `backend` (one intra-op thread on ONNX Runtime).
+pub(crate) fn open_session(
+    env: &ort::environment::Environment,
+    backend: &Backend,
+    path: &Path,
+) -> Result<Session> {
+    let mut builder = Session::builder(env)?
+        .with_optimization_level(GraphOptimizationLevel::Level3)
+        .map_err(ort::Error::from)?;
+    if backend.is_onnxruntime() {
+        // Measured: one intra-op thread beats two on this 2-core machine.
+        builder = builder
+            .with_intra_threads(1)
+            .map_err(ort::Error::from)?
+            .with_inter_threads(1)
+            .map_err(ort::Error::from)?;
+    }
+    Ok(builder.commit_from_file(path)?)
+}
+
 fn read_meta(json: &Path) -> Result<RawMeta> {
+    read_json(json, "the model metadata JSON written by training/export.py")
+}
+
+/// Reads and parses a model's JSON metadata; `what` names the file in the not-found error.
+pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
+    json: &Path,
+    what: &'static str,
+) -> Result<T> {
     let text = std::fs::read_to_string(json).map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
             NeuralError::MissingFile {
                 path: json.to_path_buf(),
-                what: "the model metadata JSON written by training/export.py",
+                what,
             }
         } else {
             NeuralError::Io {
@@ -444,7 +459,7 @@ fn check_meta_names(json: &Path, raw: &RawMeta) -> Result<()> {
     Ok(())
 }
 
-fn dtype_name(ty: TensorElementType) -> &'static str {
+pub(crate) fn dtype_name(ty: TensorElementType) -> &'static str {
     match ty {
         TensorElementType::Float32 => "float32",
         TensorElementType::Int64 => "int64",
@@ -457,7 +472,7 @@ fn dtype_name(ty: TensorElementType) -> &'static str {
 
 /// Compares a session's inputs and outputs with the metadata's: names, element types, ranks
 /// and fixed dimensions.
-fn check_session(
+pub(crate) fn check_session(
     graph: &'static str,
     path: &Path,
     session: &Session,

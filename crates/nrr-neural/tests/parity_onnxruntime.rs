@@ -1,4 +1,4 @@
-//! The ONNX Runtime backend: parity of the Rust rollout with PyTorch and the errors for a bad
+//! The ONNX Runtime backend: parity of the Rust rollout and of the NSF scores with PyTorch and the errors for a bad
 //! library. Needs `ORT_DYLIB_PATH` (which `.ci/run` sets); skipped with a message otherwise.
 //! One test only: the backend of a process is chosen once, so the order matters.
 
@@ -32,4 +32,5 @@ fn onnxruntime_greedy_rollouts_match_pytorch() {
         );
     }
     common::check_parity(&backend);
+    common::check_nsf_parity(&backend);
 }

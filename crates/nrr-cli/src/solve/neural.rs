@@ -4,7 +4,7 @@
 use anyhow::Context;
 use nrr_core::{Observer, Problem, RunResult, Stop};
 use nrr_heuristics::methods::{self, Method};
-use nrr_neural::{BackendKind, PomoModel, PomoRecreate};
+use nrr_neural::{BackendKind, PomoModel, PomoRecreate, ScorerKind};
 use std::fmt;
 use std::path::PathBuf;
 use std::str::FromStr;
@@ -52,7 +52,8 @@ pub struct NeuralArgs {
     /// sub-graph-shaped instances]
     #[arg(long)]
     model: Option<PathBuf>,
-    /// Inference backend of `--method nrr`: tract (built in) or onnxruntime.
+    /// Inference backend of the neural parts (`--method nrr`, `--scorer nsf`): tract (built
+    /// in) or onnxruntime.
     #[arg(long, default_value = "tract")]
     backend: BackendKind,
     /// ONNX Runtime library for `--backend onnxruntime` (libonnxruntime.so.1.31.1 from the
@@ -79,29 +80,80 @@ pub struct NeuralArgs {
     pomo_polish: usize,
 }
 
-/// The shipped model for sub-graphs of ~100 customers: `models/pomo-n100` of the repository
-/// this binary was built from, else `./models/pomo-n100`.
-fn default_model() -> PathBuf {
-    let repo = PathBuf::from(concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../../models/pomo-n100"
-    ));
+/// The SG scorer of the loop methods.
+#[derive(clap::Args, Debug)]
+pub struct ScorerArgs {
+    /// SG scorer of a loop method (rr, nrr-heuristic, nrr): random, potential or nsf
+    /// [default: the method's own: random for rr, potential for nrr-heuristic and nrr]
+    #[arg(long)]
+    scorer: Option<ScorerKind>,
+    /// Neural scoring function for `--scorer nsf`: path prefix of `<prefix>.json` and its two
+    /// ONNX graphs [default: the repository's models/nsf-sisr, trained on the SISR sub-solver's
+    /// improvements]
+    #[arg(long, value_name = "PREFIX")]
+    nsf_model: Option<PathBuf>,
+}
+
+/// `models/<name>` of the repository this binary was built from, else `./models/<name>`.
+fn repo_model(name: &str) -> PathBuf {
+    let repo = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models")).join(name);
     if repo.with_extension("json").is_file() {
         repo
     } else {
-        PathBuf::from("models/pomo-n100")
+        PathBuf::from("models").join(name)
     }
+}
+
+/// The scorer asked for, if any.
+fn chosen_scorer(
+    method: SolveMethod,
+    scorer: &ScorerArgs,
+    neural: &NeuralArgs,
+) -> anyhow::Result<Option<Box<dyn nrr_core::Scorer>>> {
+    if let SolveMethod::Heuristic(m) = method
+        && m.is_construction()
+    {
+        if scorer.scorer.is_some() || scorer.nsf_model.is_some() {
+            anyhow::bail!("--scorer and --nsf-model apply to loop methods only, not to {m}");
+        }
+        return Ok(None);
+    }
+    let Some(kind) = scorer.scorer else {
+        if scorer.nsf_model.is_some() {
+            anyhow::bail!("--nsf-model needs --scorer nsf");
+        }
+        return Ok(None);
+    };
+    if kind != ScorerKind::Nsf && scorer.nsf_model.is_some() {
+        anyhow::bail!("--nsf-model applies to --scorer nsf only, not to --scorer {kind}");
+    }
+    let path = scorer
+        .nsf_model
+        .clone()
+        .unwrap_or_else(|| repo_model("nsf-sisr"));
+    let backend = neural.backend.resolve(neural.ort_lib.as_deref())?;
+    let built = nrr_neural::methods::scorer(kind, &path, &backend)
+        .with_context(|| format!("loading the NSF model {}", path.display()))?;
+    Ok(Some(built))
+}
+
+/// The shipped model for sub-graphs of ~100 customers: `models/pomo-n100` of the repository
+/// this binary was built from, else `./models/pomo-n100`.
+fn default_model() -> PathBuf {
+    repo_model("pomo-n100")
 }
 
 /// Runs `method` on `problem` until `stop` and returns the validated best solution.
 pub fn solve<'a>(
     method: SolveMethod,
     neural: &NeuralArgs,
+    scorer_args: &ScorerArgs,
     problem: &'a Problem,
     stop: Stop,
     seed: u64,
     observers: Vec<Box<dyn Observer + 'a>>,
 ) -> anyhow::Result<RunResult> {
+    let scorer = chosen_scorer(method, scorer_args, neural)?;
     let SolveMethod::Heuristic(method) = method else {
         if neural.sg_target == 0 || neural.pomo_starts == Some(0) || neural.pomo_samples == Some(0)
         {
@@ -122,10 +174,22 @@ pub fn solve<'a>(
         }
         let mut engine =
             nrr_neural::methods::engine_with_target(problem, recreate, neural.sg_target);
+        if let Some(s) = scorer {
+            engine = engine.with_scorer(s);
+        }
         for o in observers {
             engine = engine.add_observer(o);
         }
         return Ok(engine.with_stop(stop).with_seed(seed).run()?);
     };
-    Ok(methods::solve(method, problem, stop, seed, observers)?)
+    match (scorer, methods::engine(method, problem)) {
+        (Some(s), Some(mut engine)) => {
+            engine = engine.with_scorer(s);
+            for o in observers {
+                engine = engine.add_observer(o);
+            }
+            Ok(engine.with_stop(stop).with_seed(seed).run()?)
+        }
+        _ => Ok(methods::solve(method, problem, stop, seed, observers)?),
+    }
 }

@@ -111,3 +111,53 @@ pub fn check_parity(backend: &Backend) {
     }
     assert_eq!(checked, 60);
 }
+
+/// `models/nsf-sisr` of the repository.
+pub fn nsf_prefix() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/nsf-sisr")
+}
+
+/// The scores of `models/nsf-sisr-parity.json`'s fixed inputs on `backend` match PyTorch's.
+pub fn check_nsf_parity(backend: &Backend) {
+    let mut model = nrr_neural::NsfModel::load(nsf_prefix(), backend).expect("NSF model");
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../models/nsf-sisr-parity.json");
+    let json: Value = serde_json::from_str(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let floats = |k: &str| -> Vec<f32> {
+        json[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_f64().unwrap() as f32)
+            .collect()
+    };
+    let ints = |k: &str| -> Vec<i64> {
+        json[k]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|v| v.as_i64().unwrap())
+            .collect()
+    };
+    let size = |k: &str| json[k].as_u64().unwrap() as usize;
+    let emb = model
+        .encode(size("nodes"), &floats("node_feat"), &ints("knn"))
+        .unwrap();
+    let got = model
+        .head(
+            &emb,
+            size("sgs"),
+            size("width"),
+            &ints("members"),
+            &floats("mask"),
+            &floats("sg_feat"),
+        )
+        .unwrap();
+    let want = floats("score");
+    assert_eq!(got.len(), want.len());
+    for (g, w) in got.iter().zip(&want) {
+        assert!(
+            (g - w).abs() <= 1e-4 * (1.0 + w.abs()),
+            "Rust {got:?} vs PyTorch {want:?}"
+        );
+    }
+}

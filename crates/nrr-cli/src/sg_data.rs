@@ -1,0 +1,185 @@
+//! `nrr sg-data`: training data for the neural scoring function.
+//!
+//! Runs a loop method on each instance for a fixed number of iterations and, every `--every`
+//! iterations, recreates **every** candidate SG with the method's own recreate step, recording
+//! the SG's features and the improvement achieved. One `.npz` per instance (format in
+//! `training/README.md`); an instance whose file exists is skipped, so a killed run resumes.
+
+use anyhow::{Context, bail};
+use ndarray::{Array1, Array2};
+use ndarray_npy::NpzWriter;
+use nrr_core::{Problem, Recreate, Scorer, Stop};
+use nrr_heuristics::methods::{self, Method, NRR_HEURISTIC_SISR_PER_CUSTOMER};
+use nrr_heuristics::{IterationBudget, PotentialScorer, SisrRecreate};
+use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
+use nrr_neural::nsf::labels::{LabelSchedule, LabelledSgs, LabellingScorer};
+use std::path::{Path, PathBuf};
+use std::sync::{Arc, Mutex};
+use std::time::Instant;
+
+/// Neighbours per node of the kNN graph stored with the data (the paper's K = 25).
+const DATA_K: usize = 25;
+
+/// Arguments of `nrr sg-data`.
+#[derive(clap::Args, Debug)]
+pub struct Args {
+    /// Instance files (`.vrp`), e.g. made by `nrr generate`; never the evaluation sets.
+    #[arg(long, num_args = 1.., required = true)]
+    instances: Vec<PathBuf>,
+    /// The recreate method whose improvements are recorded: `sisr` (the sub-solver of
+    /// nrr-heuristic, its budget per customer; the engine runs nrr-heuristic).
+    #[arg(long, default_value = "sisr")]
+    recreate: String,
+    /// Engine iterations per instance.
+    #[arg(long, default_value_t = 60)]
+    iterations: u64,
+    /// Label the SGs of every this-many-th iteration (from iteration 0).
+    #[arg(long, default_value_t = 3)]
+    every: u64,
+    /// At most this many labelled iterations per instance.
+    #[arg(long, default_value_t = 20)]
+    max_groups: usize,
+    /// Seed of the engine (and, mixed with the iteration, of the labelling).
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Output folder: one `<instance>.npz` per instance.
+    #[arg(long)]
+    out: PathBuf,
+}
+
+/// Runs `nrr sg-data`.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    if args.recreate != "sisr" {
+        bail!(
+            "--recreate {:?} is not supported; sisr is (POMO labels are not built yet)",
+            args.recreate
+        );
+    }
+    if args.iterations == 0 || args.every == 0 || args.max_groups == 0 {
+        bail!("--iterations, --every and --max-groups must be at least 1");
+    }
+    std::fs::create_dir_all(&args.out)
+        .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    for path in &args.instances {
+        let stem = path
+            .file_stem()
+            .and_then(|s| s.to_str())
+            .with_context(|| format!("{} has no file name", path.display()))?;
+        let target = args.out.join(format!("{stem}.npz"));
+        if target.exists() {
+            eprintln!("{stem}: {} exists, skipped", target.display());
+            continue;
+        }
+        let started = Instant::now();
+        let instance = nrr_data::read_vrp(path)?;
+        let problem = Problem::new(instance);
+        let graph = NodeGraph::new(problem.instance(), DATA_K)
+            .with_context(|| format!("node graph of {}", path.display()))?;
+        let sink = Arc::new(Mutex::new(LabelledSgs::default()));
+        let labeller: Box<dyn Recreate> = Box::new(SisrRecreate::default().with_iterations(
+            IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+        ));
+        let inner: Box<dyn Scorer> = Box::new(PotentialScorer::default());
+        let scorer = LabellingScorer::new(
+            inner,
+            labeller,
+            graph.clone(),
+            LabelSchedule {
+                every: args.every,
+                max_groups: args.max_groups,
+            },
+            args.seed,
+            sink.clone(),
+        );
+        let error = scorer.error_slot();
+        let engine = methods::engine(Method::NrrHeuristic, &problem)
+            .expect("a loop method")
+            .with_scorer(Box::new(scorer))
+            .with_stop(Stop::Iterations(args.iterations))
+            .with_seed(args.seed);
+        let result = engine.run()?;
+        if let Some(e) = error.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            bail!("labelling {} failed: {e}", path.display());
+        }
+        let data = std::mem::take(&mut *sink.lock().unwrap_or_else(|e| e.into_inner()));
+        write_npz(&target, &problem, &graph, &data, args.seed)?;
+        let gains: f64 = data.gain.iter().sum();
+        eprintln!(
+            "{stem}: {} customers, {} SGs in {} labelled iterations, mean gain {:.1}, \
+             cost {:.0} -> {:.0}, {:.1} s",
+            problem.instance().num_customers(),
+            data.len(),
+            data.groups,
+            gains / data.len().max(1) as f64,
+            result.initial_cost,
+            result.cost,
+            started.elapsed().as_secs_f64()
+        );
+    }
+    Ok(())
+}
+
+/// Writes the arrays of one instance into `target` (through a temporary file, so that a
+/// killed run leaves no partial file under the final name).
+fn write_npz(
+    target: &Path,
+    problem: &Problem,
+    graph: &NodeGraph,
+    data: &LabelledSgs,
+    seed: u64,
+) -> anyhow::Result<()> {
+    let dir = target.parent().unwrap_or(Path::new("."));
+    let tmp = tempfile::NamedTempFile::new_in(dir)
+        .with_context(|| format!("cannot create a file in {}", dir.display()))?;
+    let file = tmp.reopen()?;
+    let mut npz = NpzWriter::new(std::io::BufWriter::new(file));
+    let sgs = data.len();
+    let err = |e: ndarray_npy::WriteNpzError| anyhow::anyhow!("writing {}: {e}", target.display());
+    let shape = |rows: usize, cols: usize, v: Vec<f32>| {
+        Array2::from_shape_vec((rows, cols), v).expect("consistent lengths")
+    };
+    npz.add_array(
+        "node_feat",
+        &shape(graph.nodes, NODE_FEATURES.len(), graph.features.clone()),
+    )
+    .map_err(err)?;
+    npz.add_array(
+        "knn",
+        &Array2::from_shape_vec((graph.nodes, graph.k), graph.knn.clone()).expect("k per node"),
+    )
+    .map_err(err)?;
+    npz.add_array(
+        "sg_feat",
+        &shape(sgs, SG_FEATURES.len(), data.features.clone()),
+    )
+    .map_err(err)?;
+    let ints: [(&str, &Vec<i64>); 4] = [
+        ("group", &data.group),
+        ("iteration", &data.iteration),
+        ("members", &data.members),
+        ("offsets", &data.offsets),
+    ];
+    for (name, v) in ints {
+        npz.add_array(name, &Array1::from(v.clone())).map_err(err)?;
+    }
+    let floats: [(&str, &Vec<f64>); 4] = [
+        ("gain", &data.gain),
+        ("cost_per_customer", &data.cost_per_customer),
+        ("sg_cost", &data.sg_cost),
+        ("inner_score", &data.inner_score),
+    ];
+    for (name, v) in floats {
+        npz.add_array(name, &Array1::from(v.clone())).map_err(err)?;
+    }
+    let inst = problem.instance();
+    let meta = Array1::from(vec![
+        inst.num_customers() as i64,
+        i64::from(inst.capacity()),
+        seed as i64,
+    ]);
+    npz.add_array("meta", &meta).map_err(err)?;
+    npz.finish().map_err(err)?;
+    tmp.persist(target)
+        .with_context(|| format!("cannot write {}", target.display()))?;
+    Ok(())
+}

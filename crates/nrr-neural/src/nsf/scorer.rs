@@ -1,0 +1,200 @@
+//! [`NsfScorer`]: the neural scoring function as an engine [`Scorer`].
+
+use super::features::{NodeGraph, sg_features, sg_members};
+use super::model::NsfModel;
+use crate::error::NeuralError;
+use nrr_core::{Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
+use nrr_heuristics::PotentialScorer;
+use ort::value::Tensor;
+use std::hash::{DefaultHasher, Hash, Hasher};
+use std::time::{Duration, Instant};
+
+/// The node embeddings of one instance, kept while the scorer sees that instance.
+struct Cached {
+    fingerprint: u64,
+    graph: NodeGraph,
+    embeddings: Tensor<f32>,
+}
+
+/// Time and call counts of an [`NsfScorer`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct NsfStats {
+    /// Node-encoder runs (one per instance seen, unless the cache is off).
+    pub encodes: u64,
+    /// SG-head runs.
+    pub heads: u64,
+    /// Time spent building node graphs and running the encoder.
+    pub encode_time: Duration,
+    /// Time spent on SG features and the head.
+    pub head_time: Duration,
+    /// Calls answered by the potential scorer instead (no coordinates, or a failed inference).
+    pub fallbacks: u64,
+}
+
+/// Scores SGs with a trained neural scoring function ([`NsfModel`]).
+///
+/// Node embeddings depend only on the instance: they are computed on the first call for an
+/// instance and reused while the same instance comes back (recognised by a fingerprint of its
+/// coordinates, demands and capacity). Every call then computes the SGs' meta features and
+/// runs the SG head once on the padded batch of all SGs.
+///
+/// On an instance without coordinates, or if inference fails, the call is answered by the
+/// [`PotentialScorer`] (without noise) and counted in [`NsfStats::fallbacks`]; the first error
+/// is kept ([`NsfScorer::first_error`]).
+pub struct NsfScorer {
+    model: NsfModel,
+    signals: PotentialScorer,
+    fallback: PotentialScorer,
+    cache: Option<Cached>,
+    use_cache: bool,
+    stats: NsfStats,
+    first_error: Option<String>,
+}
+
+impl std::fmt::Debug for NsfScorer {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("NsfScorer")
+            .field("model", &self.model)
+            .field("stats", &self.stats)
+            .finish_non_exhaustive()
+    }
+}
+
+impl NsfScorer {
+    /// A scorer running `model`, with the embedding cache on.
+    pub fn new(model: NsfModel) -> Self {
+        Self {
+            model,
+            signals: PotentialScorer::default(),
+            fallback: PotentialScorer::default().with_noise(0.0),
+            cache: None,
+            use_cache: true,
+            stats: NsfStats::default(),
+            first_error: None,
+        }
+    }
+
+    /// Turns the embedding cache off (`false`: the encoder runs on every call; for tests and
+    /// timing only, the scores are the same).
+    pub fn with_cache(mut self, on: bool) -> Self {
+        self.use_cache = on;
+        self
+    }
+
+    /// Call counts and time spent.
+    pub fn stats(&self) -> NsfStats {
+        self.stats
+    }
+
+    /// The first error met (then answered by the fallback), if any.
+    pub fn first_error(&self) -> Option<&str> {
+        self.first_error.as_deref()
+    }
+
+    /// The loaded model.
+    pub fn model(&self) -> &NsfModel {
+        &self.model
+    }
+
+    fn fingerprint(problem: &Problem) -> u64 {
+        let inst = problem.instance();
+        let mut h = DefaultHasher::new();
+        inst.name().hash(&mut h);
+        inst.capacity().hash(&mut h);
+        inst.demands().hash(&mut h);
+        for p in inst.coords() {
+            p.x.to_bits().hash(&mut h);
+            p.y.to_bits().hash(&mut h);
+        }
+        h.finish()
+    }
+
+    /// The cached embeddings of `problem`, computing them if needed.
+    fn embeddings(&mut self, problem: &Problem) -> Result<&Cached, NeuralError> {
+        let fingerprint = Self::fingerprint(problem);
+        let hit = self.use_cache
+            && self
+                .cache
+                .as_ref()
+                .is_some_and(|c| c.fingerprint == fingerprint);
+        if !hit {
+            let t = Instant::now();
+            let graph = NodeGraph::new(problem.instance(), self.model.info().k)?;
+            let embeddings = self.model.encode(graph.nodes, &graph.features, &graph.knn)?;
+            self.stats.encodes += 1;
+            self.stats.encode_time += t.elapsed();
+            self.cache = Some(Cached {
+                fingerprint,
+                graph,
+                embeddings,
+            });
+        }
+        Ok(self.cache.as_ref().expect("filled above"))
+    }
+
+    fn try_score(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        context: ScoreContext,
+    ) -> Result<Vec<f64>, NeuralError> {
+        self.embeddings(problem)?;
+        let t = Instant::now();
+        let cached = self.cache.take().expect("computed above");
+        let features = sg_features(
+            problem,
+            state,
+            subgraphs,
+            context,
+            &cached.graph,
+            &mut self.signals,
+        );
+        let (members, mask, width) = sg_members(state, subgraphs);
+        let result = self.model.head(
+            &cached.embeddings,
+            subgraphs.len(),
+            width,
+            &members,
+            &mask,
+            &features,
+        );
+        self.cache = Some(cached);
+        self.stats.heads += 1;
+        self.stats.head_time += t.elapsed();
+        Ok(result?.into_iter().map(f64::from).collect())
+    }
+}
+
+impl Scorer for NsfScorer {
+    fn name(&self) -> &str {
+        "nsf"
+    }
+
+    fn score(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        context: ScoreContext,
+        rng: &mut SolverRng,
+    ) -> Vec<f64> {
+        if subgraphs.is_empty() {
+            return Vec::new();
+        }
+        match self.try_score(problem, state, subgraphs, context) {
+            Ok(scores) if scores.iter().all(|s| s.is_finite()) => scores,
+            outcome => {
+                if self.first_error.is_none() {
+                    self.first_error = Some(match outcome {
+                        Err(e) => e.to_string(),
+                        Ok(_) => "the SG head returned a non-finite score".into(),
+                    });
+                }
+                self.stats.fallbacks += 1;
+                self.fallback
+                    .score(problem, state, subgraphs, context, rng)
+            }
+        }
+    }
+}

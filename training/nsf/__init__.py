@@ -1,0 +1,1 @@
+"""Neural scoring function (NSF): data loading, model, training and ONNX export."""

@@ -1,0 +1,78 @@
+"""Loading `nrr sg-data` files: one `.npz` per instance (format in training/README.md)."""
+from __future__ import annotations
+
+import glob
+import os
+from dataclasses import dataclass
+
+import numpy as np
+
+NODE_FEATURES = ["x", "y", "dx", "dy", "rho", "phi", "demand", "is_depot", "knn_dist"]
+SG_FEATURES = [
+    "progress", "size_share", "size", "tours", "cost_ratio", "centre_dx", "centre_dy", "fill",
+    "slack", "rho", "rho_z", "fresh_share", "mix", "staleness", "age", "potential",
+]
+
+
+@dataclass
+class InstanceData:
+    """The labelled SGs of one instance."""
+
+    name: str
+    node_feat: np.ndarray  # [nodes, 9] f32
+    knn: np.ndarray  # [nodes, K] i64
+    sg_feat: np.ndarray  # [S, 16] f32
+    members: list  # S arrays of node ids
+    group: np.ndarray  # [S] labelled-iteration index
+    target: np.ndarray  # [S] gain / cost per customer
+    gain: np.ndarray  # [S] raw gain
+    inner_score: np.ndarray  # [S] the engine's potential score (with its noise)
+
+    def groups(self) -> list[np.ndarray]:
+        """SG indices of each labelled iteration."""
+        return [np.flatnonzero(self.group == g) for g in np.unique(self.group)]
+
+
+def load_npz(path: str) -> InstanceData:
+    z = np.load(path)
+    offsets = z["offsets"]
+    members = [z["members"][offsets[i]:offsets[i + 1]] for i in range(len(offsets) - 1)]
+    return InstanceData(
+        name=os.path.splitext(os.path.basename(path))[0],
+        node_feat=z["node_feat"].astype(np.float32),
+        knn=z["knn"].astype(np.int64),
+        sg_feat=z["sg_feat"].astype(np.float32),
+        members=members,
+        group=z["group"],
+        target=(z["gain"] / z["cost_per_customer"]).astype(np.float32),
+        gain=z["gain"],
+        inner_score=z["inner_score"],
+    )
+
+
+def load_folder(folder: str) -> list[InstanceData]:
+    files = sorted(glob.glob(os.path.join(folder, "*.npz")))
+    if not files:
+        raise SystemExit(f"no .npz files in {folder} (make them with `nrr sg-data`)")
+    return [load_npz(f) for f in files]
+
+
+def split_by_instance(data: list[InstanceData], val_frac: float, seed: int):
+    """Train/validation split by instance (never by SG)."""
+    rng = np.random.default_rng(seed)
+    order = rng.permutation(len(data))
+    n_val = max(1, int(round(val_frac * len(data))))
+    val = [data[i] for i in sorted(order[:n_val])]
+    train = [data[i] for i in sorted(order[n_val:])]
+    return train, val
+
+
+def pad_members(members: list, idx: np.ndarray):
+    """`[len(idx), width]` node ids (0 = padding) and mask."""
+    width = max(1, max(len(members[i]) for i in idx))
+    m = np.zeros((len(idx), width), dtype=np.int64)
+    mask = np.zeros((len(idx), width), dtype=np.float32)
+    for r, i in enumerate(idx):
+        m[r, : len(members[i])] = members[i]
+        mask[r, : len(members[i])] = 1.0
+    return m, mask
