@@ -34,9 +34,9 @@ class InstanceData:
 
 
 def load_npz(path: str) -> InstanceData:
-    z = np.load(path)
-    offsets = z["offsets"]
-    members = [z["members"][offsets[i]:offsets[i + 1]] for i in range(len(offsets) - 1)]
+    z = dict(np.load(path))  # read every array once (indexing the NpzFile re-reads it)
+    offsets, flat = z["offsets"], z["members"]
+    members = [flat[offsets[i]:offsets[i + 1]] for i in range(len(offsets) - 1)]
     return InstanceData(
         name=os.path.splitext(os.path.basename(path))[0],
         node_feat=z["node_feat"].astype(np.float32),

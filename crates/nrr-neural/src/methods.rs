@@ -11,10 +11,10 @@ use crate::nsf::{NsfModel, NsfScorer, ScorerKind};
 use crate::recreate::PomoRecreate;
 use nrr_core::select::Disjoint;
 use nrr_core::{Engine, Problem, Scorer};
-use std::path::Path;
 use nrr_heuristics::accept::SimulatedAnnealing;
 use nrr_heuristics::methods::RESTART;
 use nrr_heuristics::{PotentialScorer, RandomScorer, Savings, SweepSubGraphs};
+use std::path::Path;
 
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
@@ -37,17 +37,20 @@ pub fn engine_with_target(problem: &Problem, recreate: PomoRecreate, target: usi
         .with_restart(Some(RESTART))
 }
 
-/// The scorer of `kind`; `nsf_model` (a path prefix, see [`NsfModel::load`]) and `backend` are
-/// used by [`ScorerKind::Nsf`] only. Give it to any loop method's engine with
+/// The scorer of `kind`; `nsf_model` (a path prefix, see [`NsfModel::load`]), `backend` and
+/// `exploration` ([`NsfScorer::with_exploration`]) are used by [`ScorerKind::Nsf`] only. Give it to any loop method's engine with
 /// [`Engine::with_scorer`].
 pub fn scorer(
     kind: ScorerKind,
     nsf_model: &Path,
     backend: &Backend,
+    exploration: f64,
 ) -> Result<Box<dyn Scorer + 'static>> {
     Ok(match kind {
         ScorerKind::Random => Box::new(RandomScorer),
         ScorerKind::Potential => Box::new(PotentialScorer::default()),
-        ScorerKind::Nsf => Box::new(NsfScorer::new(NsfModel::load(nsf_model, backend)?)),
+        ScorerKind::Nsf => Box::new(
+            NsfScorer::new(NsfModel::load(nsf_model, backend)?).with_exploration(exploration),
+        ),
     })
 }

@@ -388,7 +388,10 @@ pub(crate) fn open_session(
 }
 
 fn read_meta(json: &Path) -> Result<RawMeta> {
-    read_json(json, "the model metadata JSON written by training/export.py")
+    read_json(
+        json,
+        "the model metadata JSON written by training/export.py",
+    )
 }
 
 /// Reads and parses a model's JSON metadata; `what` names the file in the not-found error.

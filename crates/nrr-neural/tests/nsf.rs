@@ -83,12 +83,16 @@ fn cached_embeddings_give_the_same_scores_and_run_the_encoder_once() {
 
 #[test]
 fn an_instance_without_coordinates_falls_back_to_the_potential_scorer() {
-    let m = nrr_core::ExplicitMatrix::from_lower_row(4, vec![3.0, 4.0, 5.0, 3.0, 4.0, 5.0]).unwrap();
+    let m =
+        nrr_core::ExplicitMatrix::from_lower_row(4, vec![3.0, 4.0, 5.0, 3.0, 4.0, 5.0]).unwrap();
     let inst = nrr_core::Instance::from_matrix("m", m, vec![0, 1, 1, 1], 2).unwrap();
     let problem = Problem::new(inst);
     let sol = nrr_core::Solution::new(vec![vec![1, 2], vec![3]]);
     let state = WorkingSolution::from_solution(problem.instance(), &sol);
-    let sgs = vec![SubGraph::new(&state, vec![0]), SubGraph::new(&state, vec![1])];
+    let sgs = vec![
+        SubGraph::new(&state, vec![0]),
+        SubGraph::new(&state, vec![1]),
+    ];
     let mut scorer = NsfScorer::new(NsfModel::load(common::nsf_prefix(), &Backend::Tract).unwrap());
     let mut rng = SolverRng::seed_from_u64(0);
     let ctx = ScoreContext {
@@ -104,7 +108,11 @@ fn an_instance_without_coordinates_falls_back_to_the_potential_scorer() {
 fn copy_nsf(dir: &Path) {
     let src = common::nsf_prefix();
     let src_dir = src.parent().unwrap();
-    for f in ["nsf-sisr.json", "nsf-sisr-encoder.onnx", "nsf-sisr-head.onnx"] {
+    for f in [
+        "nsf-sisr.json",
+        "nsf-sisr-encoder.onnx",
+        "nsf-sisr-head.onnx",
+    ] {
         std::fs::copy(src_dir.join(f), dir.join(f)).unwrap();
     }
 }

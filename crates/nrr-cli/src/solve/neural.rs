@@ -92,6 +92,10 @@ pub struct ScorerArgs {
     /// improvements]
     #[arg(long, value_name = "PREFIX")]
     nsf_model: Option<PathBuf>,
+    /// Random exploration of `--scorer nsf`: W · (std of the scores) · U[0, 1) added to each
+    /// score.
+    #[arg(long, value_name = "W", default_value_t = 0.0)]
+    nsf_exploration: f64,
 }
 
 /// `models/<name>` of the repository this binary was built from, else `./models/<name>`.
@@ -113,14 +117,14 @@ fn chosen_scorer(
     if let SolveMethod::Heuristic(m) = method
         && m.is_construction()
     {
-        if scorer.scorer.is_some() || scorer.nsf_model.is_some() {
-            anyhow::bail!("--scorer and --nsf-model apply to loop methods only, not to {m}");
+        if scorer.scorer.is_some() || scorer.nsf_model.is_some() || scorer.nsf_exploration != 0.0 {
+            anyhow::bail!("--scorer and --nsf-* apply to loop methods only, not to {m}");
         }
         return Ok(None);
     }
     let Some(kind) = scorer.scorer else {
-        if scorer.nsf_model.is_some() {
-            anyhow::bail!("--nsf-model needs --scorer nsf");
+        if scorer.nsf_model.is_some() || scorer.nsf_exploration != 0.0 {
+            anyhow::bail!("--nsf-model and --nsf-exploration need --scorer nsf");
         }
         return Ok(None);
     };
@@ -132,7 +136,13 @@ fn chosen_scorer(
         .clone()
         .unwrap_or_else(|| repo_model("nsf-sisr"));
     let backend = neural.backend.resolve(neural.ort_lib.as_deref())?;
-    let built = nrr_neural::methods::scorer(kind, &path, &backend)
+    if !(scorer.nsf_exploration.is_finite() && scorer.nsf_exploration >= 0.0) {
+        anyhow::bail!("--nsf-exploration must be a number >= 0");
+    }
+    if kind != ScorerKind::Nsf && scorer.nsf_exploration != 0.0 {
+        anyhow::bail!("--nsf-exploration applies to --scorer nsf only");
+    }
+    let built = nrr_neural::methods::scorer(kind, &path, &backend, scorer.nsf_exploration)
         .with_context(|| format!("loading the NSF model {}", path.display()))?;
     Ok(Some(built))
 }

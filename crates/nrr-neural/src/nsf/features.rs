@@ -79,12 +79,7 @@ impl NodeGraph {
             hi = [hi[0].max(p.x), hi[1].max(p.y)];
         }
         let scale = (hi[0] - lo[0]).max(hi[1] - lo[1]).max(1e-12);
-        let unit = |i: usize| {
-            (
-                (coords[i].x - lo[0]) / scale,
-                (coords[i].y - lo[1]) / scale,
-            )
-        };
+        let unit = |i: usize| ((coords[i].x - lo[0]) / scale, (coords[i].y - lo[1]) / scale);
         let lists = NeighbourLists::build(instance, k);
         let mut knn = Vec::with_capacity(nodes * k);
         for node in 0..nodes {
@@ -149,7 +144,10 @@ impl NodeGraph {
 
     /// A point of the instance in the unit-square frame of the features.
     fn to_unit(&self, x: f64, y: f64) -> (f64, f64) {
-        ((x - self.min[0]) / self.scale, (y - self.min[1]) / self.scale)
+        (
+            (x - self.min[0]) / self.scale,
+            (y - self.min[1]) / self.scale,
+        )
     }
 }
 

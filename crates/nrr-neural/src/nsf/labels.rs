@@ -181,7 +181,11 @@ impl Scorer for LabellingScorer<'_> {
             &mut self.signals,
         );
         let done = self.sink.lock().unwrap_or_else(|e| e.into_inner()).groups;
-        let failed = self.error.lock().unwrap_or_else(|e| e.into_inner()).is_some();
+        let failed = self
+            .error
+            .lock()
+            .unwrap_or_else(|e| e.into_inner())
+            .is_some();
         if !failed
             && done < self.schedule.max_groups
             && context.iteration.is_multiple_of(self.schedule.every.max(1))

@@ -131,7 +131,9 @@ impl NsfModel {
             )));
         }
         if raw.architecture.k == 0 || raw.architecture.dim == 0 {
-            return Err(meta_err("architecture.k and architecture.dim must be ≥ 1".into()));
+            return Err(meta_err(
+                "architecture.k and architecture.dim must be ≥ 1".into(),
+            ));
         }
         let dir = json.parent().unwrap_or(Path::new("."));
         let enc_path = dir.join(&raw.files.encoder);

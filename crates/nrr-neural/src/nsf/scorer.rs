@@ -6,6 +6,7 @@ use crate::error::NeuralError;
 use nrr_core::{Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
 use nrr_heuristics::PotentialScorer;
 use ort::value::Tensor;
+use rand::Rng;
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::time::{Duration, Instant};
 
@@ -47,6 +48,7 @@ pub struct NsfScorer {
     fallback: PotentialScorer,
     cache: Option<Cached>,
     use_cache: bool,
+    exploration: f64,
     stats: NsfStats,
     first_error: Option<String>,
 }
@@ -69,6 +71,7 @@ impl NsfScorer {
             fallback: PotentialScorer::default().with_noise(0.0),
             cache: None,
             use_cache: true,
+            exploration: 0.0,
             stats: NsfStats::default(),
             first_error: None,
         }
@@ -78,6 +81,14 @@ impl NsfScorer {
     /// timing only, the scores are the same).
     pub fn with_cache(mut self, on: bool) -> Self {
         self.use_cache = on;
+        self
+    }
+
+    /// Adds `w · σ · U[0, 1)` to every score, σ the standard deviation of the call's scores
+    /// (default 0: the model's scores as they are). Noise drawn from the run's random stream,
+    /// so runs stay reproducible; negative values count as 0.
+    pub fn with_exploration(mut self, w: f64) -> Self {
+        self.exploration = w.max(0.0);
         self
     }
 
@@ -120,7 +131,9 @@ impl NsfScorer {
         if !hit {
             let t = Instant::now();
             let graph = NodeGraph::new(problem.instance(), self.model.info().k)?;
-            let embeddings = self.model.encode(graph.nodes, &graph.features, &graph.knn)?;
+            let embeddings = self
+                .model
+                .encode(graph.nodes, &graph.features, &graph.knn)?;
             self.stats.encodes += 1;
             self.stats.encode_time += t.elapsed();
             self.cache = Some(Cached {
@@ -183,7 +196,18 @@ impl Scorer for NsfScorer {
             return Vec::new();
         }
         match self.try_score(problem, state, subgraphs, context) {
-            Ok(scores) if scores.iter().all(|s| s.is_finite()) => scores,
+            Ok(mut scores) if scores.iter().all(|s| s.is_finite()) => {
+                if self.exploration > 0.0 {
+                    let n = scores.len() as f64;
+                    let mean = scores.iter().sum::<f64>() / n;
+                    let var = scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n;
+                    let amplitude = self.exploration * var.sqrt();
+                    for s in &mut scores {
+                        *s += amplitude * rng.random::<f64>();
+                    }
+                }
+                scores
+            }
             outcome => {
                 if self.first_error.is_none() {
                     self.first_error = Some(match outcome {
@@ -192,8 +216,7 @@ impl Scorer for NsfScorer {
                     });
                 }
                 self.stats.fallbacks += 1;
-                self.fallback
-                    .score(problem, state, subgraphs, context, rng)
+                self.fallback.score(problem, state, subgraphs, context, rng)
             }
         }
     }

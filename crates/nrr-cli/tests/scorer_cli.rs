@@ -1,0 +1,122 @@
+//! `nrr solve --scorer` on every loop method and `nrr sg-data` end to end.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn shipped(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../data")
+        .join(name)
+}
+
+fn solve(args: &[&str]) -> Output {
+    let vrp = shipped("X-n101-k25.vrp");
+    Command::new(env!("CARGO_BIN_EXE_nrr"))
+        .args(["solve", vrp.to_str().unwrap(), "--time", "60", "--json"])
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+}
+
+#[test]
+fn every_scorer_runs_on_every_loop_method_and_is_reproducible() {
+    for method in ["rr", "nrr-heuristic", "nrr"] {
+        for scorer in ["random", "potential", "nsf"] {
+            let args = [
+                "--method",
+                method,
+                "--scorer",
+                scorer,
+                "--iterations",
+                "2",
+                "--seed",
+                "3",
+            ];
+            let a = json(&solve(&args));
+            assert_eq!(a["iterations"], 2, "{method} {scorer}");
+            assert!(a["cost"].as_f64().unwrap() <= a["initial_cost"].as_f64().unwrap());
+            assert!(a["score_seconds"].as_f64().unwrap() >= 0.0);
+            if method == "nrr-heuristic" {
+                let b = json(&solve(&args));
+                assert_eq!(a["cost"], b["cost"], "{method} {scorer}");
+            }
+        }
+    }
+}
+
+#[test]
+fn scorer_flags_that_do_not_apply_are_errors() {
+    let cases: [(&[&str], &str); 5] = [
+        (&["--method", "savings", "--scorer", "nsf"], "loop methods"),
+        (
+            &["--scorer", "potential", "--nsf-model", "x"],
+            "--scorer nsf only",
+        ),
+        (&["--nsf-model", "x"], "need --scorer nsf"),
+        (&["--nsf-exploration", "1"], "need --scorer nsf"),
+        (&["--scorer", "best"], "unknown scorer"),
+    ];
+    for (args, want) in cases {
+        let out = solve(args);
+        assert!(!out.status.success(), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(want), "{args:?}: {err}");
+    }
+    let out = solve(&["--scorer", "nsf", "--nsf-model", "/nonexistent/nsf-x"]);
+    assert!(!out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("/nonexistent/nsf-x.json"), "{err}");
+}
+
+#[test]
+fn sg_data_labels_every_candidate_and_skips_finished_instances() {
+    let dir = tempfile::tempdir().unwrap();
+    let vrp = shipped("X-n101-k25.vrp");
+    let run = || {
+        Command::new(env!("CARGO_BIN_EXE_nrr"))
+            .args(["sg-data", "--instances", vrp.to_str().unwrap()])
+            .args(["--iterations", "4", "--every", "2", "--max-groups", "5"])
+            .args(["--out", dir.path().to_str().unwrap()])
+            .output()
+            .unwrap()
+    };
+    let out = run();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    // Iterations 0 and 2 are labelled.
+    assert!(err.contains("in 2 labelled iterations"), "{err}");
+    let file = dir.path().join("X-n101-k25.npz");
+    let bytes = std::fs::read(&file).unwrap();
+    assert_eq!(&bytes[..2], b"PK", "an npz is a zip archive");
+    let names = String::from_utf8_lossy(&bytes);
+    for array in [
+        "node_feat.npy",
+        "knn.npy",
+        "sg_feat.npy",
+        "gain.npy",
+        "offsets.npy",
+    ] {
+        assert!(names.contains(array), "{array} missing");
+    }
+    let out = run();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("exists, skipped"));
+    assert_eq!(std::fs::read(&file).unwrap(), bytes);
+
+    let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
+        .args(["sg-data", "--instances", vrp.to_str().unwrap()])
+        .args(["--recreate", "pomo", "--out", dir.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("not supported"));
+}
