@@ -27,7 +27,8 @@ pub struct Args {
     #[arg(long, num_args = 1.., required = true)]
     instances: Vec<PathBuf>,
     /// The recreate method whose improvements are recorded: `sisr` (the sub-solver of
-    /// nrr-heuristic, its budget per customer; the engine runs nrr-heuristic).
+    /// nrr-heuristic, its budget per customer; the engine runs nrr-heuristic with potential scores,
+    /// the scorer the shipped data was made with).
     #[arg(long, default_value = "sisr")]
     recreate: String,
     /// Engine iterations per instance.

@@ -3,8 +3,8 @@
 
 use crate::accept::SimulatedAnnealing;
 use crate::{
-    BestInsertion, Improved, InsertionOrder, IterationBudget, PotentialScorer, RandomScorer,
-    Savings, SisrRecreate, Sweep, SweepSubGraphs, TourKnn,
+    BestInsertion, Improved, InsertionOrder, IterationBudget, RandomScorer, Savings, SisrRecreate,
+    Sweep, SweepSubGraphs, TourKnn,
 };
 use nrr_core::select::{Disjoint, Multi};
 use nrr_core::{
@@ -29,8 +29,15 @@ pub enum Method {
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
     /// improved by a granular local search over the whole instance, disjoint sweep SGs
-    /// (200 customers; at least 16 tours up to 1/8 of the customers), potential scores,
+    /// (200 customers; at least 16 tours up to 1/8 of the customers), random scores,
     /// disjoint selection (16), simulated annealing.
+    ///
+    /// Random scores measured best: the scorer only matters where an iteration has more SGs
+    /// than the 16 it takes (here: large instances with short tours). At 60 s, 1 thread,
+    /// seeds 1–3 (mean gap), Brussels1: random 1.55 %, learned NSF 1.71 %, potential 1.82 %;
+    /// Flanders1: 1.48 / 1.63 / 1.69 %; Antwerp1 and Ghent1 equal within the seed spread
+    /// (`docs/benchmarks.md`, "Learned SG scorer"). Scorers that rank by expected gain keep
+    /// returning to the same regions; a uniform choice spreads the work.
     NrrHeuristic,
 }
 
@@ -157,7 +164,7 @@ pub fn engine(method: Method, problem: &Problem) -> Option<Engine<'_>> {
                         .with_max_customers(NRR_HEURISTIC_SG_MAX_CUSTOMERS)
                         .with_max_share(NRR_HEURISTIC_SG_MAX_SHARE),
                 ))
-                .with_scorer(Box::new(PotentialScorer::default()))
+                .with_scorer(Box::new(RandomScorer))
                 .with_selector(Box::new(Disjoint::default()))
                 .with_recreate(Box::new(SisrRecreate::default().with_iterations(
                     IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
