@@ -280,7 +280,13 @@ mod tests {
         {
             let peak = out.peak_rss_kib.expect("sampled");
             assert!(peak >= 64 * 1024, "{peak}");
-            assert!(peak <= out.maxrss_kib.unwrap());
+            // The kernel's RSS counters are cached per CPU, so a sample can run a little ahead
+            // of the exit-time `ru_maxrss` (seen once on a loaded machine): allow 2 MiB.
+            let maxrss = out.maxrss_kib.unwrap();
+            assert!(
+                peak <= maxrss + 2048,
+                "sampled {peak} KiB, ru_maxrss {maxrss} KiB"
+            );
         }
     }
 
