@@ -6,7 +6,7 @@
 //! `training/README.md`); an instance whose file exists is skipped, so a killed run resumes.
 
 use anyhow::{Context, bail};
-use ndarray::{Array1, Array2};
+use ndarray::{Array1, ArrayView1, ArrayView2};
 use ndarray_npy::NpzWriter;
 use nrr_core::{Problem, Recreate, Scorer, Stop};
 use nrr_heuristics::methods::{self, Method, NRR_HEURISTIC_SISR_PER_CUSTOMER};
@@ -136,41 +136,39 @@ fn write_npz(
     let mut npz = NpzWriter::new(std::io::BufWriter::new(file));
     let sgs = data.len();
     let err = |e: ndarray_npy::WriteNpzError| anyhow::anyhow!("writing {}: {e}", target.display());
-    let shape = |rows: usize, cols: usize, v: Vec<f32>| {
-        Array2::from_shape_vec((rows, cols), v).expect("consistent lengths")
-    };
+    // Views of the vectors: nothing is copied before it is written.
+    fn matrix(rows: usize, cols: usize, v: &[f32]) -> ArrayView2<'_, f32> {
+        ArrayView2::from_shape((rows, cols), v).expect("consistent lengths")
+    }
     npz.add_array(
         "node_feat",
-        &shape(graph.nodes, NODE_FEATURES.len(), graph.features.clone()),
+        &matrix(graph.nodes, NODE_FEATURES.len(), &graph.features),
     )
     .map_err(err)?;
     npz.add_array(
         "knn",
-        &Array2::from_shape_vec((graph.nodes, graph.k), graph.knn.clone()).expect("k per node"),
+        &ArrayView2::from_shape((graph.nodes, graph.k), &graph.knn[..]).expect("k per node"),
     )
     .map_err(err)?;
-    npz.add_array(
-        "sg_feat",
-        &shape(sgs, SG_FEATURES.len(), data.features.clone()),
-    )
-    .map_err(err)?;
-    let ints: [(&str, &Vec<i64>); 4] = [
+    npz.add_array("sg_feat", &matrix(sgs, SG_FEATURES.len(), &data.features))
+        .map_err(err)?;
+    let ints: [(&str, &[i64]); 4] = [
         ("group", &data.group),
         ("iteration", &data.iteration),
         ("members", &data.members),
         ("offsets", &data.offsets),
     ];
     for (name, v) in ints {
-        npz.add_array(name, &Array1::from(v.clone())).map_err(err)?;
+        npz.add_array(name, &ArrayView1::from(v)).map_err(err)?;
     }
-    let floats: [(&str, &Vec<f64>); 4] = [
+    let floats: [(&str, &[f64]); 4] = [
         ("gain", &data.gain),
         ("cost_per_customer", &data.cost_per_customer),
         ("sg_cost", &data.sg_cost),
         ("inner_score", &data.inner_score),
     ];
     for (name, v) in floats {
-        npz.add_array(name, &Array1::from(v.clone())).map_err(err)?;
+        npz.add_array(name, &ArrayView1::from(v)).map_err(err)?;
     }
     let inst = problem.instance();
     let meta = Array1::from(vec![

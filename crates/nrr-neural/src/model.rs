@@ -176,29 +176,15 @@ impl PomoModel {
     /// e.g. `PomoModel::load("models/pomo-n50", &Backend::Tract)`. A trailing `.json` on
     /// `prefix` is accepted too.
     pub fn load(prefix: impl AsRef<Path>, backend: &Backend) -> Result<Self> {
-        let prefix = prefix.as_ref();
-        let json = if prefix.extension().is_some_and(|e| e == "json") {
-            prefix.to_path_buf()
-        } else {
-            let mut s = prefix.as_os_str().to_owned();
-            s.push(".json");
-            PathBuf::from(s)
-        };
+        let json = metadata_path(prefix.as_ref());
         let raw = read_meta(&json)?;
-        let dir = json.parent().unwrap_or(Path::new("."));
-        let enc_path = dir.join(&raw.files.encoder);
-        let dec_path = dir.join(&raw.files.decoder);
-        for (path, what) in [
-            (&enc_path, "the POMO encoder ONNX graph"),
-            (&dec_path, "the POMO decoder-step ONNX graph"),
-        ] {
-            if !path.is_file() {
-                return Err(NeuralError::MissingFile {
-                    path: path.clone(),
-                    what,
-                });
-            }
-        }
+        let [enc_path, dec_path] = graph_paths(
+            &json,
+            [
+                (&raw.files.encoder, "the POMO encoder ONNX graph"),
+                (&raw.files.decoder, "the POMO decoder-step ONNX graph"),
+            ],
+        )?;
         check_meta_names(&json, &raw)?;
 
         let env = environment(backend)?;
@@ -365,6 +351,36 @@ impl PomoModel {
         out.extend_from_slice(data);
         Ok(())
     }
+}
+
+/// `<prefix>.json`, or `prefix` itself when it already ends in `.json`.
+pub(crate) fn metadata_path(prefix: &Path) -> PathBuf {
+    if prefix.extension().is_some_and(|e| e == "json") {
+        prefix.to_path_buf()
+    } else {
+        let mut s = prefix.as_os_str().to_owned();
+        s.push(".json");
+        PathBuf::from(s)
+    }
+}
+
+/// The graph files the metadata `json` names (relative to its folder), each checked to exist;
+/// `what` describes a file in the [`NeuralError::MissingFile`] error.
+pub(crate) fn graph_paths<const N: usize>(
+    json: &Path,
+    files: [(&str, &'static str); N],
+) -> Result<[PathBuf; N]> {
+    let dir = json.parent().unwrap_or(Path::new("."));
+    let paths = files.map(|(file, what)| (dir.join(file), what));
+    for (path, what) in &paths {
+        if !path.is_file() {
+            return Err(NeuralError::MissingFile {
+                path: path.clone(),
+                what,
+            });
+        }
+    }
+    Ok(paths.map(|(path, _)| path))
 }
 
 /// A session of the graph at `path` on `backend` (one intra-op thread on ONNX Runtime).

@@ -192,14 +192,15 @@ pub fn solve<'a>(
         }
         return Ok(engine.with_stop(stop).with_seed(seed).run()?);
     };
-    match (scorer, methods::engine(method, problem)) {
-        (Some(s), Some(mut engine)) => {
-            engine = engine.with_scorer(s);
+    // `chosen_scorer` gives a scorer for loop methods only, which all have an engine.
+    let engine = scorer.and_then(|s| methods::engine(method, problem).map(|e| e.with_scorer(s)));
+    match engine {
+        Some(mut engine) => {
             for o in observers {
                 engine = engine.add_observer(o);
             }
             Ok(engine.with_stop(stop).with_seed(seed).run()?)
         }
-        _ => Ok(methods::solve(method, problem, stop, seed, observers)?),
+        None => Ok(methods::solve(method, problem, stop, seed, observers)?),
     }
 }

@@ -135,14 +135,14 @@ impl<'a> LabellingScorer<'a> {
         sink.groups += 1;
         let per_customer = state.cost() / problem.instance().num_customers().max(1) as f64;
         sink.features.extend_from_slice(&features);
+        if sink.offsets.is_empty() {
+            sink.offsets.push(0);
+        }
         for (i, (sub, sol)) in batch.iter().zip(&solutions).enumerate() {
             let after = match sol.validate(sub.instance()) {
                 Ok(()) => sol.cost(sub.instance()).min(sub.current_cost()),
                 Err(_) => sub.current_cost(),
             };
-            if sink.offsets.is_empty() {
-                sink.offsets.push(0);
-            }
             sink.members
                 .extend(sub.global_ids().iter().map(|&c| i64::from(c)));
             let end = sink.members.len() as i64;

@@ -13,11 +13,11 @@
 use super::features::{NODE_FEATURES, SG_FEATURES};
 use crate::backend::{Backend, environment};
 use crate::error::{NeuralError, Result};
-use crate::model::{RawGraph, check_session, open_session, read_json};
+use crate::model::{RawGraph, check_session, graph_paths, metadata_path, open_session, read_json};
 use ort::session::Session;
 use ort::value::{Tensor, TensorRef};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// Node-encoder input names.
 pub const NSF_ENCODER_INPUTS: [&str; 2] = ["node_feat", "knn"];
@@ -102,14 +102,7 @@ impl NsfModel {
     /// e.g. `NsfModel::load("models/nsf-sisr", &Backend::Tract)`; checks the feature lists and
     /// both graphs' interfaces against what this crate feeds.
     pub fn load(prefix: impl AsRef<Path>, backend: &Backend) -> Result<Self> {
-        let prefix = prefix.as_ref();
-        let json = if prefix.extension().is_some_and(|e| e == "json") {
-            prefix.to_path_buf()
-        } else {
-            let mut s = prefix.as_os_str().to_owned();
-            s.push(".json");
-            PathBuf::from(s)
-        };
+        let json = metadata_path(prefix.as_ref());
         let raw: RawMeta = read_json(
             &json,
             "the scorer metadata JSON written by training/nsf/export.py",
@@ -135,20 +128,13 @@ impl NsfModel {
                 "architecture.k and architecture.dim must be ≥ 1".into(),
             ));
         }
-        let dir = json.parent().unwrap_or(Path::new("."));
-        let enc_path = dir.join(&raw.files.encoder);
-        let head_path = dir.join(&raw.files.head);
-        for (path, what) in [
-            (&enc_path, "the NSF node-encoder ONNX graph"),
-            (&head_path, "the NSF SG-head ONNX graph"),
-        ] {
-            if !path.is_file() {
-                return Err(NeuralError::MissingFile {
-                    path: path.clone(),
-                    what,
-                });
-            }
-        }
+        let [enc_path, head_path] = graph_paths(
+            &json,
+            [
+                (&raw.files.encoder, "the NSF node-encoder ONNX graph"),
+                (&raw.files.head, "the NSF SG-head ONNX graph"),
+            ],
+        )?;
         for (graph, spec, want) in [
             ("encoder", &raw.tensors.encoder, &NSF_ENCODER_INPUTS[..]),
             ("head", &raw.tensors.head, &NSF_HEAD_INPUTS[..]),

@@ -120,8 +120,8 @@ impl NsfScorer {
         h.finish()
     }
 
-    /// The cached embeddings of `problem`, computing them if needed.
-    fn embeddings(&mut self, problem: &Problem) -> Result<&Cached, NeuralError> {
+    /// Fills the cache with the embeddings of `problem` unless it holds them already.
+    fn ensure_embeddings(&mut self, problem: &Problem) -> Result<(), NeuralError> {
         let fingerprint = Self::fingerprint(problem);
         let hit = self.use_cache
             && self
@@ -142,7 +142,7 @@ impl NsfScorer {
                 embeddings,
             });
         }
-        Ok(self.cache.as_ref().expect("filled above"))
+        Ok(())
     }
 
     fn try_score(
@@ -152,9 +152,9 @@ impl NsfScorer {
         subgraphs: &[SubGraph],
         context: ScoreContext,
     ) -> Result<Vec<f64>, NeuralError> {
-        self.embeddings(problem)?;
+        self.ensure_embeddings(problem)?;
         let t = Instant::now();
-        let cached = self.cache.take().expect("computed above");
+        let cached = self.cache.as_ref().expect("filled above");
         let features = sg_features(
             problem,
             state,
@@ -172,7 +172,6 @@ impl NsfScorer {
             &mask,
             &features,
         );
-        self.cache = Some(cached);
         self.stats.heads += 1;
         self.stats.head_time += t.elapsed();
         Ok(result?.into_iter().map(f64::from).collect())
