@@ -29,7 +29,7 @@ pub use plot::{gaps_svg, solution_svg, trajectories_svg};
 pub use process::{ChildOutcome, SAMPLE_EVERY, run_child};
 pub use record::{
     BenchInstance, Job, JsonLines, RUNS_FILE, RunKey, RunRecord, SAVINGS_FILE, SUMMARY_JSON,
-    SUMMARY_MD, SavingsRef, all_jobs, append_jsonl, dataset_name, instance_name,
+    SUMMARY_MD, SavingsRef, all_jobs, append_jsonl, dataset_name, first_per_key, instance_name,
     parse_trajectory_csv, pending, read_jsonl,
 };
 pub use run::{SolveJson, Solver, grace, make_record};

@@ -4,6 +4,7 @@
 use crate::error::BenchError;
 use std::io::Read;
 use std::process::{Command, Stdio};
+use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::mpsc;
 use std::time::{Duration, Instant};
 
@@ -73,12 +74,20 @@ fn read_all(mut r: impl Read) -> Vec<u8> {
 
 /// Runs `command` to completion with standard input closed and both output streams captured.
 /// When it is still running after `limit` it is killed (`SIGKILL`, Unix only) and
-/// [`ChildOutcome::timed_out`] is set.
-pub fn run_child(mut command: Command, limit: Duration) -> Result<ChildOutcome, BenchError> {
+/// [`ChildOutcome::timed_out`] is set. Once `cancel` is set, the child is sent one `SIGTERM`
+/// (Unix only) and then waited for as before. On Linux the child also gets `SIGTERM` when the
+/// thread that started it dies (e.g. `nrr bench` killed with `SIGKILL`), so that no orphaned
+/// run goes on using the machine.
+pub fn run_child(
+    mut command: Command,
+    limit: Duration,
+    cancel: Option<&AtomicBool>,
+) -> Result<ChildOutcome, BenchError> {
     command
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped());
+    imp::end_with_parent(&mut command);
     let start = Instant::now();
     let mut child = command
         .spawn()
@@ -97,6 +106,7 @@ pub fn run_child(mut command: Command, limit: Duration) -> Result<ChildOutcome, 
         let watchdog = scope.spawn(move || {
             let deadline = start + limit;
             let mut peak: Option<u64> = None;
+            let mut cancelled = false;
             loop {
                 if let Some(kib) = imp::high_water_kib(pid) {
                     peak = Some(peak.map_or(kib, |p| p.max(kib)));
@@ -105,6 +115,10 @@ pub fn run_child(mut command: Command, limit: Duration) -> Result<ChildOutcome, 
                 if now >= deadline {
                     imp::kill(pid);
                     return (true, peak);
+                }
+                if !cancelled && cancel.is_some_and(|c| c.load(Ordering::Relaxed)) {
+                    imp::terminate(pid);
+                    cancelled = true;
                 }
                 match done_rx.recv_timeout(SAMPLE_EVERY.min(deadline - now)) {
                     Err(mpsc::RecvTimeoutError::Timeout) => continue,
@@ -148,6 +162,34 @@ mod imp {
         unsafe {
             libc::kill(pid as libc::pid_t, libc::SIGKILL);
         }
+    }
+
+    /// Asks the child to stop (`SIGTERM`); same safety argument as [`kill`].
+    pub(super) fn terminate(pid: u32) {
+        // SAFETY: as in `kill`.
+        unsafe {
+            libc::kill(pid as libc::pid_t, libc::SIGTERM);
+        }
+    }
+
+    /// Linux: the child gets `SIGTERM` when the thread that spawned it dies.
+    pub(super) fn end_with_parent(command: &mut std::process::Command) {
+        #[cfg(target_os = "linux")]
+        {
+            use std::os::unix::process::CommandExt as _;
+            // SAFETY: the closure runs in the forked child before `exec` and only makes one
+            // async-signal-safe system call.
+            unsafe {
+                command.pre_exec(|| {
+                    if libc::prctl(libc::PR_SET_PDEATHSIG, libc::SIGTERM) == -1 {
+                        return Err(std::io::Error::last_os_error());
+                    }
+                    Ok(())
+                });
+            }
+        }
+        #[cfg(not(target_os = "linux"))]
+        let _ = command;
     }
 
     fn seconds(t: libc::timeval) -> f64 {
@@ -228,6 +270,10 @@ mod imp {
 
     pub(super) fn kill(_pid: u32) {}
 
+    pub(super) fn terminate(_pid: u32) {}
+
+    pub(super) fn end_with_parent(_command: &mut std::process::Command) {}
+
     pub(super) fn high_water_kib(_pid: u32) -> Option<u64> {
         None
     }
@@ -259,6 +305,7 @@ mod tests {
         let out = run_child(
             sh("echo out; echo err >&2; exit 3"),
             Duration::from_secs(30),
+            None,
         )
         .unwrap();
         assert_eq!(out.stdout, b"out\n");
@@ -273,7 +320,7 @@ mod tests {
     fn measures_the_child_memory() {
         // A child that touches ~64 MiB reports at least that much.
         let script = "x=$(head -c 67108864 /dev/zero | tr '\\0' 'a'); echo ${#x}";
-        let out = run_child(sh(script), Duration::from_secs(60)).unwrap();
+        let out = run_child(sh(script), Duration::from_secs(60), None).unwrap();
         assert!(out.success(), "{}", out.describe());
         assert!(out.maxrss_kib.unwrap() >= 64 * 1024, "{:?}", out.maxrss_kib);
         #[cfg(target_os = "linux")]
@@ -292,10 +339,53 @@ mod tests {
 
     #[test]
     fn kills_after_the_limit() {
-        let out = run_child(sh("exec sleep 30"), Duration::from_millis(200)).unwrap();
+        let out = run_child(sh("exec sleep 30"), Duration::from_millis(200), None).unwrap();
         assert!(out.timed_out);
         assert_eq!(out.signal, Some(libc::SIGKILL));
         assert!(out.wall_s < 10.0);
         assert!(!out.success());
+    }
+
+    #[test]
+    fn a_cancel_sends_sigterm_and_waits_for_the_child() {
+        let cancel = AtomicBool::new(false);
+        let out = std::thread::scope(|scope| {
+            let run = scope.spawn(|| {
+                // The child handles SIGTERM itself and still gets to print and exit.
+                let script = "trap 'echo stopped; exit 0' TERM; sleep 30 >/dev/null 2>&1 & wait";
+                run_child(sh(script), Duration::from_secs(60), Some(&cancel))
+            });
+            std::thread::sleep(Duration::from_millis(300));
+            cancel.store(true, Ordering::Relaxed);
+            run.join().unwrap().unwrap()
+        });
+        assert!(!out.timed_out);
+        assert_eq!(out.stdout, b"stopped\n");
+        assert!(out.success());
+        assert!(out.wall_s < 20.0, "{}", out.wall_s);
+    }
+
+    #[cfg(target_os = "linux")]
+    #[test]
+    fn the_child_gets_sigterm_when_its_starting_thread_dies() {
+        // A thread starts a long child and then dies without waiting for it (as a killed
+        // `nrr bench` would).
+        let pid = std::thread::spawn(|| {
+            let mut command = sh("exec sleep 30");
+            imp::end_with_parent(&mut command);
+            let child = command.spawn().unwrap();
+            let pid = child.id() as i32;
+            std::mem::forget(child);
+            pid
+        })
+        .join()
+        .unwrap();
+        // The child got SIGTERM and ended: reap it and read how.
+        let mut status = 0;
+        // SAFETY: a plain wait for our own child.
+        let r = unsafe { libc::waitpid(pid, &mut status, 0) };
+        assert_eq!(r, pid);
+        assert!(libc::WIFSIGNALED(status), "status {status}");
+        assert_eq!(libc::WTERMSIG(status), libc::SIGTERM);
     }
 }

@@ -243,6 +243,19 @@ pub fn pending(jobs: &[Job], done: &[RunRecord]) -> Vec<Job> {
         .collect()
 }
 
+/// `records` with each run key kept once, at its first record (a results folder that two
+/// benchmarks appended to at the same time can hold a run twice), and how many were dropped.
+pub fn first_per_key(records: Vec<RunRecord>) -> (Vec<RunRecord>, usize) {
+    let mut seen = HashSet::new();
+    let total = records.len();
+    let kept: Vec<RunRecord> = records
+        .into_iter()
+        .filter(|r| seen.insert(r.key()))
+        .collect();
+    let dropped = total - kept.len();
+    (kept, dropped)
+}
+
 /// What [`read_jsonl`] found.
 #[derive(Debug, Clone, PartialEq)]
 pub struct JsonLines<T> {
@@ -414,6 +427,16 @@ mod tests {
         let read = read_jsonl::<RunRecord>(&path).unwrap();
         assert_eq!(read.values, [a, b]);
         assert_eq!(read.bad_lines, [2]);
+    }
+
+    #[test]
+    fn a_run_recorded_twice_counts_once() {
+        let a = record("X", "a", "rr", 1, 5.0, 10.0);
+        let a_again = record("X", "a", "rr", 1, 5.0, 12.0);
+        let b = record("X", "a", "rr", 2, 5.0, 11.0);
+        let (kept, dropped) = first_per_key(vec![a.clone(), b.clone(), a_again]);
+        assert_eq!(kept, [a, b]);
+        assert_eq!(dropped, 1);
     }
 
     #[test]

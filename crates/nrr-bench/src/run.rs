@@ -9,6 +9,8 @@ use nrr_core::TrajectoryPoint;
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::process::Command;
+use std::sync::Arc;
+use std::sync::atomic::AtomicBool;
 use std::time::Duration;
 
 /// The fields of `nrr solve --json` that the benchmark reads.
@@ -54,6 +56,7 @@ pub fn grace(budget_s: f64) -> Duration {
 pub struct Solver {
     exe: PathBuf,
     extra: Vec<String>,
+    cancel: Option<Arc<AtomicBool>>,
 }
 
 impl Solver {
@@ -62,7 +65,16 @@ impl Solver {
         Self {
             exe: exe.into(),
             extra: Vec::new(),
+            cancel: None,
         }
+    }
+
+    /// Once `cancel` is set, each run in flight is asked to stop (`SIGTERM`, Unix only): it
+    /// reports itself interrupted and [`Solver::run`] returns an error for it, so that it is
+    /// not recorded.
+    pub fn with_cancel(mut self, cancel: Arc<AtomicBool>) -> Self {
+        self.cancel = Some(cancel);
+        self
     }
 
     /// Arguments appended to every `solve` command line of a run (e.g. `--model PATH` for a
@@ -94,7 +106,7 @@ impl Solver {
         limit: Duration,
     ) -> Result<(SolveJson, ChildOutcome), BenchError> {
         let what = format!("{command:?}");
-        let outcome = run_child(command, limit)?;
+        let outcome = run_child(command, limit, self.cancel.as_deref())?;
         if !outcome.success() {
             let stderr = String::from_utf8_lossy(&outcome.stderr);
             return Err(BenchError::Process(format!(

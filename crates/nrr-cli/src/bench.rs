@@ -6,12 +6,11 @@ use clap::Parser as _;
 use indicatif::{ProgressBar, ProgressStyle};
 use nrr_bench::{
     BenchInstance, Budget, Job, RUNS_FILE, RunKey, RunRecord, SAVINGS_FILE, SUMMARY_JSON,
-    SUMMARY_MD, SavingsRef, Solver, all_jobs, append_jsonl, markdown, pending, read_jsonl,
-    summarise,
+    SUMMARY_MD, SavingsRef, Solver, all_jobs, append_jsonl, first_per_key, markdown, pending,
+    read_jsonl, summarise,
 };
 use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 use std::time::Duration;
@@ -364,18 +363,30 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let instances = load_instances(&args)?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("creating the results folder {}", args.out.display()))?;
+    nrr_data::check_writable(&args.out.join(RUNS_FILE)).with_context(|| {
+        format!(
+            "the results folder {} cannot be written",
+            args.out.display()
+        )
+    })?;
     let exe = std::env::current_exe().context("finding the nrr binary")?;
-    let solver = Solver::new(exe).with_extra_args(args.solve_args.clone());
-
-    let stop = Arc::new(AtomicBool::new(false));
-    let flag = stop.clone();
-    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
-        .context("installing the Ctrl-C handler")?;
+    // A stop request is passed on to the runs in flight, which stop and are not recorded.
+    let stop = crate::signals::stop_flag()?;
+    let solver = Solver::new(exe)
+        .with_extra_args(args.solve_args.clone())
+        .with_cancel(stop.clone());
 
     let runs_path = args.out.join(RUNS_FILE);
     let existing = read_jsonl::<RunRecord>(&runs_path)?;
     warn_bad_lines(&runs_path, &existing.bad_lines);
-    let mut records = existing.values;
+    let (mut records, repeated) = first_per_key(existing.values);
+    if repeated > 0 {
+        eprintln!(
+            "warning: {}: {repeated} record(s) repeat a run already recorded; the first of each \
+             is used",
+            runs_path.display()
+        );
+    }
     let budget = args.budget;
     let jobs = all_jobs(&instances, &methods, &seeds, |i| budget.seconds(i.n));
     let todo = pending(&jobs, &records);

@@ -6,6 +6,7 @@ mod bench;
 mod generate;
 mod plot;
 mod sg_data;
+mod signals;
 mod solve;
 
 /// Neural Ruin Recreate: a CVRP solver for 100 to 30,000 customers.
@@ -43,8 +44,46 @@ fn main() -> std::process::ExitCode {
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(err) => {
-            eprintln!("error: {err:#}");
+            eprintln!("error: {}", error_chain(&err));
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+/// The messages of an error and its causes joined by `: `, leaving out a cause that the
+/// message before it already ends with (library errors print their source themselves).
+fn error_chain(err: &anyhow::Error) -> String {
+    let mut text = String::new();
+    for cause in err.chain() {
+        let message = cause.to_string();
+        if !text.is_empty() {
+            if text.ends_with(&message) {
+                continue;
+            }
+            text.push_str(": ");
+        }
+        text.push_str(&message);
+    }
+    text
+}
+
+#[cfg(test)]
+mod tests {
+    use super::error_chain;
+
+    #[test]
+    fn a_cause_already_in_the_message_is_printed_once() {
+        let io = std::io::Error::other("disk full");
+        let err = anyhow::Error::from(nrr_data::DataError::Io {
+            path: "best.sol".into(),
+            source: io,
+        })
+        .context("--out cannot be written");
+        assert_eq!(
+            error_chain(&err),
+            "--out cannot be written: best.sol: disk full"
+        );
+        let plain = anyhow::anyhow!("inner").context("outer");
+        assert_eq!(error_chain(&plain), "outer: inner");
     }
 }

@@ -5,7 +5,6 @@ use indicatif::{ProgressBar, ProgressStyle};
 use nrr_core::{Event, Observer, Problem, RunResult, Stop};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
-use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -93,22 +92,35 @@ fn check_args(args: &Args) -> anyhow::Result<()> {
             args.time
         );
     }
+    // Outputs are checked before the budget is spent, not after.
+    for (flag, path) in [("--out", &args.out), ("--trajectory", &args.trajectory)] {
+        if let Some(path) = path {
+            nrr_data::check_writable(path).with_context(|| format!("{flag} cannot be written"))?;
+        }
+    }
+    if let (Some(out), Some(trajectory)) = (&args.out, &args.trajectory)
+        && out == trajectory
+    {
+        bail!(
+            "--out and --trajectory name the same file {}",
+            out.display()
+        );
+    }
     Ok(())
 }
 
 /// Runs `nrr solve`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let started = Instant::now();
+    // Installed first: a stop request while the file or a model loads stops the search at its
+    // first check, and the initial solution is reported.
+    let interrupted = crate::signals::stop_flag()?;
     check_args(&args)?;
     let instance = nrr_data::read_vrp(&args.instance)?;
     let bks = nrr_data::find_bks(&args.instance)
         .with_context(|| format!("looking up the BKS of {}", args.instance.display()))?;
     let problem = Problem::new(instance);
 
-    let interrupted = Arc::new(AtomicBool::new(false));
-    let flag = interrupted.clone();
-    ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed))
-        .context("installing the Ctrl-C handler")?;
     let setup = started.elapsed();
     let budget = Duration::from_secs_f64(args.time).saturating_sub(setup);
     let mut rules = vec![Stop::Time(budget), Stop::Interrupt(interrupted.clone())];

@@ -18,10 +18,7 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
             "the path does not name a file",
         )));
     }
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d,
-        _ => Path::new("."),
-    };
+    let dir = parent_dir(path);
     let mut builder = tempfile::Builder::new();
     #[cfg(unix)]
     {
@@ -34,6 +31,52 @@ pub fn write_file_atomic(path: &Path, bytes: &[u8]) -> Result<(), DataError> {
         .map_err(io_err)?;
     tmp.persist(path).map_err(|e| io_err(e.error))?;
     Ok(())
+}
+
+/// The folder a file at `path` lives in (`.` for a bare file name).
+fn parent_dir(path: &Path) -> &Path {
+    match path.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    }
+}
+
+/// Checks, before any work is spent, that [`write_file_atomic`] could write `path` now: it
+/// names a file (not a folder), its folder exists, and a file can be created in that folder
+/// (a probe file is created and removed again). `path` itself is neither created nor touched.
+///
+/// ```
+/// let dir = tempfile::tempdir().unwrap();
+/// nrr_data::check_writable(&dir.path().join("best.sol")).unwrap();
+/// assert!(nrr_data::check_writable(dir.path()).is_err()); // a folder
+/// assert!(nrr_data::check_writable(&dir.path().join("missing/best.sol")).is_err());
+/// ```
+pub fn check_writable(path: &Path) -> Result<(), DataError> {
+    let io_err = |source: std::io::Error| DataError::Io {
+        path: path.to_path_buf(),
+        source,
+    };
+    let invalid = |message: &str| {
+        io_err(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            message.to_string(),
+        ))
+    };
+    if path.file_name().is_none() || path.is_dir() {
+        return Err(invalid("the path names a folder, not a file"));
+    }
+    let dir = parent_dir(path);
+    if !dir.is_dir() {
+        return Err(io_err(std::io::Error::new(
+            std::io::ErrorKind::NotFound,
+            format!("its folder {} does not exist", dir.display()),
+        )));
+    }
+    tempfile::Builder::new()
+        .prefix(".nrr-write-probe-")
+        .tempfile_in(dir)
+        .map(drop)
+        .map_err(io_err)
 }
 
 #[cfg(test)]
@@ -54,5 +97,37 @@ mod tests {
             assert_eq!(mode & 0o777, 0o644);
         }
         assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 1);
+    }
+
+    #[test]
+    fn check_writable_leaves_nothing_behind_and_names_the_problem() {
+        let dir = tempfile::tempdir().unwrap();
+        let path = dir.path().join("out.sol");
+        check_writable(&path).unwrap();
+        assert!(!path.exists());
+        assert_eq!(std::fs::read_dir(dir.path()).unwrap().count(), 0);
+
+        let missing = dir.path().join("no/such/out.sol");
+        let e = check_writable(&missing).unwrap_err().to_string();
+        assert!(e.contains("does not exist") && e.contains("no/such"), "{e}");
+        let e = check_writable(dir.path()).unwrap_err().to_string();
+        assert!(e.contains("folder"), "{e}");
+    }
+
+    #[cfg(unix)]
+    #[test]
+    fn check_writable_refuses_a_read_only_folder() {
+        use std::os::unix::fs::PermissionsExt as _;
+        let dir = tempfile::tempdir().unwrap();
+        let locked = dir.path().join("locked");
+        std::fs::create_dir(&locked).unwrap();
+        std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o555)).unwrap();
+        let probe = locked.join("probe");
+        // root writes into read-only folders anyway; the check is only meaningful otherwise.
+        let writable_anyway = std::fs::write(&probe, b"").is_ok();
+        let _ = std::fs::remove_file(&probe);
+        let result = check_writable(&locked.join("out.sol"));
+        assert_eq!(result.is_ok(), writable_anyway, "{result:?}");
+        std::fs::set_permissions(&locked, std::fs::Permissions::from_mode(0o755)).unwrap();
     }
 }

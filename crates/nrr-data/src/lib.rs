@@ -19,4 +19,4 @@ pub use vrp_write::{format_vrp, write_vrp};
 mod bks;
 pub use bks::{Bks, bks_from_table, find_bks};
 mod atomic;
-pub use atomic::write_file_atomic;
+pub use atomic::{check_writable, write_file_atomic};
