@@ -90,8 +90,9 @@ pub enum InstanceError {
         /// The depot's demand.
         demand: u32,
     },
-    /// A customer's demand is zero or larger than the vehicle capacity.
-    #[error("customer {node} has demand {demand}, outside 1..={capacity}")]
+    /// A customer's demand is larger than the vehicle capacity (zero is allowed: a visit that
+    /// loads nothing).
+    #[error("customer {node} has demand {demand}, more than the capacity {capacity}")]
     BadDemand {
         /// Offending customer.
         node: NodeId,
@@ -99,6 +100,44 @@ pub enum InstanceError {
         demand: u32,
         /// The vehicle capacity.
         capacity: u32,
+    },
+    /// The customers' demands add up to more than `u32::MAX`, the range route loads are
+    /// computed in.
+    #[error(
+        "the customers' demands add up to {total}, more than {} (u32)",
+        u32::MAX
+    )]
+    DemandSum {
+        /// The sum of all customer demands.
+        total: u64,
+    },
+    /// The coordinates are so far apart that a solution's cost might not be exact: with edges
+    /// up to `max_edge` long and `2 · customers` edges at most, a cost could pass 2^53, beyond
+    /// which `f64` sums of integers are rounded.
+    #[error(
+        "node {node}'s coordinates make edges up to {max_edge:.0} long: with {customers} \
+         customers a solution's cost could pass 2^53, where costs stop being exact"
+    )]
+    CoordinateRange {
+        /// The node farthest from the middle of the coordinates' bounding box.
+        node: NodeId,
+        /// An upper bound on the length of an edge.
+        max_edge: f64,
+        /// Number of customers.
+        customers: usize,
+    },
+    /// As [`InstanceError::CoordinateRange`], for the largest entry of an explicit matrix.
+    #[error(
+        "explicit matrix entry {index} is {max_edge}: with {customers} customers a \
+         solution's cost could pass 2^53, where costs stop being exact"
+    )]
+    WeightRange {
+        /// Position of the largest entry in the lower triangle.
+        index: usize,
+        /// Its value.
+        max_edge: f64,
+        /// Number of customers.
+        customers: usize,
     },
     /// The capacity is zero.
     #[error("the vehicle capacity must be positive")]
@@ -125,6 +164,58 @@ pub enum InstanceError {
         /// Nodes with a demand.
         nodes: usize,
     },
+}
+
+/// Costs are sums of at most `2 · customers` edges (every customer on a route of its own);
+/// they are exact in `f64` as long as that bound stays within 2^53.
+fn check_cost_range(
+    coords: &[Point2<f64>],
+    metric: &Metric,
+    customers: usize,
+) -> Result<(), InstanceError> {
+    const EXACT: f64 = 9_007_199_254_740_992.0; // 2^53
+    let edges = 2.0 * customers as f64;
+    if let Metric::Explicit(m) = metric {
+        let largest = m
+            .lower
+            .iter()
+            .copied()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(&b.1));
+        if let Some((index, max_edge)) = largest
+            && max_edge * edges > EXACT
+        {
+            return Err(InstanceError::WeightRange {
+                index,
+                max_edge,
+                customers,
+            });
+        }
+        return Ok(());
+    }
+    let (mut lo, mut hi) = (
+        Point2::new(f64::MAX, f64::MAX),
+        Point2::new(f64::MIN, f64::MIN),
+    );
+    for p in coords {
+        lo = Point2::new(lo.x.min(p.x), lo.y.min(p.y));
+        hi = Point2::new(hi.x.max(p.x), hi.y.max(p.y));
+    }
+    // Rounding an edge to the nearest integer adds at most 0.5.
+    let max_edge = (hi.x - lo.x).hypot(hi.y - lo.y).ceil() + 1.0;
+    if max_edge * edges <= EXACT {
+        return Ok(());
+    }
+    let middle = Point2::new(lo.x / 2.0 + hi.x / 2.0, lo.y / 2.0 + hi.y / 2.0);
+    let off_centre = |p: &Point2<f64>| (p.x - middle.x).abs().max((p.y - middle.y).abs());
+    let node = (0..coords.len())
+        .max_by(|&a, &b| off_centre(&coords[a]).total_cmp(&off_centre(&coords[b])))
+        .unwrap_or(0);
+    Err(InstanceError::CoordinateRange {
+        node: node as NodeId,
+        max_edge,
+        customers,
+    })
 }
 
 /// A capacitated vehicle routing problem: one depot, `n` customers with integer demands, an
@@ -230,13 +321,17 @@ impl Instance {
             return Err(InstanceError::DepotDemand { demand: demands[0] });
         }
         for (node, &demand) in demands.iter().enumerate().skip(1) {
-            if demand == 0 || demand > capacity {
+            if demand > capacity {
                 return Err(InstanceError::BadDemand {
                     node: node as NodeId,
                     demand,
                     capacity,
                 });
             }
+        }
+        let total: u64 = demands.iter().map(|&d| u64::from(d)).sum();
+        if total > u64::from(u32::MAX) {
+            return Err(InstanceError::DemandSum { total });
         }
         if let Metric::Explicit(m) = &metric
             && m.nodes() != demands.len()
@@ -246,6 +341,7 @@ impl Instance {
                 nodes: demands.len(),
             });
         }
+        check_cost_range(&coords, &metric, demands.len() - 1)?;
         Ok(Self {
             name,
             coords,
@@ -401,6 +497,9 @@ mod tests {
         let c = pts(&[(0.0, 0.0), (1.0, 0.0)]);
         let e = Instance::new("t", c.clone(), vec![0, 3], 2, Metric::Euclidean);
         assert!(matches!(e, Err(InstanceError::BadDemand { node: 1, .. })));
+        // A zero demand is a visit that loads nothing.
+        let zero = Instance::new("t", c.clone(), vec![0, 0], 2, Metric::Euclidean).unwrap();
+        assert_eq!(zero.total_demand(), 0);
         let e = Instance::new("t", c.clone(), vec![1, 1], 2, Metric::Euclidean);
         assert!(matches!(e, Err(InstanceError::DepotDemand { .. })));
         let e = Instance::new("t", pts(&[(0.0, 0.0)]), vec![0], 2, Metric::Euclidean);
@@ -416,6 +515,44 @@ mod tests {
             e,
             Err(InstanceError::NonFiniteCoordinate { node: 1 })
         ));
+    }
+
+    #[test]
+    fn demand_sums_past_u32_are_refused() {
+        let c = pts(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)]);
+        let max = u32::MAX;
+        let at_limit = Instance::new("t", c.clone(), vec![0, max - 1, 1], max, Metric::Euclidean);
+        assert_eq!(at_limit.unwrap().total_demand(), u64::from(max));
+        let over = Instance::new("t", c, vec![0, max, 1], max, Metric::Euclidean);
+        assert_eq!(
+            over.unwrap_err(),
+            InstanceError::DemandSum {
+                total: u64::from(max) + 1
+            }
+        );
+    }
+
+    #[test]
+    fn costs_that_could_pass_2_pow_53_are_refused() {
+        // Coordinates up to 1e9 are fine for any realistic size (1e6 customers here).
+        let big = pts(&[(-1e9, -1e9), (1e9, 1e9), (0.0, 1e9)]);
+        let demands = |n: usize| (0..=n).map(|i| u32::from(i > 0)).collect::<Vec<_>>();
+        let many: Vec<Point2<f64>> = (0..=1_000_000).map(|i| big[i % 3]).collect();
+        Instance::new("ok", many, demands(1_000_000), 9, Metric::RoundedEuclidean).unwrap();
+        let huge = pts(&[(0.0, 0.0), (1e16, 0.0), (3.0, 4.0)]);
+        let e = Instance::new("far", huge, demands(2), 9, Metric::RoundedEuclidean).unwrap_err();
+        assert!(matches!(
+            e,
+            InstanceError::CoordinateRange {
+                node: 1,
+                customers: 2,
+                ..
+            }
+        ));
+        assert!(e.to_string().contains("node 1"), "{e}");
+        let m = ExplicitMatrix::from_lower_row(3, vec![1.0, 3e15, 2.0]).unwrap();
+        let e = Instance::from_matrix("m", m, vec![0, 1, 1], 2).unwrap_err();
+        assert!(matches!(e, InstanceError::WeightRange { index: 1, .. }));
     }
 
     #[test]

@@ -6,7 +6,7 @@
 
 use crate::DataError;
 use nalgebra::Point2;
-use nrr_core::{ExplicitMatrix, Instance, Metric};
+use nrr_core::{ExplicitMatrix, Instance, InstanceError, Metric};
 use std::path::Path;
 
 /// Reads a CVRPLIB `.vrp` file. See [`parse_vrp`] for what is accepted.
@@ -560,10 +560,23 @@ impl Parser {
             file.file_stem()
                 .map_or_else(|| "unnamed".into(), |s| s.to_string_lossy().into_owned())
         });
+        let coord_lines = self.coords.as_ref().map(|t| t.lines.clone());
         let coords: Option<Vec<Point2<f64>>> = self
             .coords
             .take()
             .map(|t| t.values.iter().map(|&[x, y]| Point2::new(x, y)).collect());
+        let weights = self.weights.take();
+        // The section and line that a range error of the instance is about.
+        let range_error = |e: &InstanceError| match *e {
+            InstanceError::CoordinateRange { node, .. } => coord_lines
+                .as_ref()
+                .map(|lines| (COORDS, lines[node as usize])),
+            InstanceError::WeightRange { max_edge, .. } => weights
+                .as_ref()
+                .and_then(|w| w.iter().find(|(v, _)| *v == max_edge))
+                .map(|&(_, line)| (WEIGHTS, line)),
+            _ => None,
+        };
         let demands = demands.values;
         let built = match (weight_type, coords) {
             (WeightType::Euc2d, None) => {
@@ -576,14 +589,14 @@ impl Parser {
                 Instance::new(name, c, demands, capacity, Metric::RoundedEuclidean)
             }
             (WeightType::Explicit, coords) => {
-                let Some(weights) = self.weights.take() else {
+                let Some(weights) = &weights else {
                     return Err(missing(
                         WEIGHTS,
                         "missing (required by EDGE_WEIGHT_TYPE EXPLICIT)",
                     ));
                 };
                 let format = self.weight_format.map_or(WeightFormat::LowerRow, |f| f.0);
-                let lower = lower_triangle(&weights, format, dim)
+                let lower = lower_triangle(weights, format, dim)
                     .map_err(|(line, m)| DataError::parse(file, line, WEIGHTS, m))?;
                 let matrix = ExplicitMatrix::from_lower_row(dim, lower);
                 matrix.and_then(|m| match coords {
@@ -592,9 +605,12 @@ impl Parser {
                 })
             }
         };
-        built.map_err(|source| DataError::Instance {
-            file: file.to_path_buf(),
-            source,
+        built.map_err(|source| match range_error(&source) {
+            Some((field, line)) => DataError::parse(file, line, field, source.to_string()),
+            None => DataError::Instance {
+                file: file.to_path_buf(),
+                source,
+            },
         })
     }
 }
@@ -617,12 +633,18 @@ fn node_id(token: &str, dim: usize) -> Result<usize, String> {
 
 /// The first demand the model cannot take, with its line.
 fn check_demands(demands: &NodeTable<u32>, capacity: u32) -> Result<(), (usize, String)> {
+    let mut total = 0u64;
     for (index, (&demand, &line)) in demands.values.iter().zip(&demands.lines).enumerate() {
         let node = index + 1;
+        total += u64::from(demand);
         let problem = if node == 1 && demand != 0 {
             format!("the depot (node 1) has demand {demand}, expected 0")
-        } else if node > 1 && demand == 0 {
-            format!("customer node {node} has demand 0 (zero-demand customers are not supported)")
+        } else if total > u64::from(u32::MAX) {
+            format!(
+                "the demands up to node {node} add up to {total}, more than {} (u32), the range \
+                 route loads are computed in",
+                u32::MAX
+            )
         } else if demand > capacity {
             format!("demand {demand} of node {node} exceeds the CAPACITY {capacity}")
         } else {

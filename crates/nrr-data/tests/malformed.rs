@@ -137,10 +137,45 @@ fn bad_demands_name_their_line() {
     );
     let msg = parse_error(&edit(14, Some("1 2")), 14, "DEMAND_SECTION");
     assert!(msg.contains("depot"), "{msg}");
-    let msg = parse_error(&edit(15, Some("2 0")), 15, "DEMAND_SECTION");
-    assert!(msg.contains("demand 0"), "{msg}");
     parse_error(&edit(15, Some("2 3 7")), 15, "DEMAND_SECTION");
     parse_error(&edit(15, Some("2 99999999999")), 15, "DEMAND_SECTION");
+}
+
+#[test]
+fn a_zero_demand_customer_is_a_valid_visit() {
+    let inst = parse(&edit(15, Some("2 0"))).unwrap();
+    assert_eq!(inst.demand(1), 0);
+    assert_eq!(inst.total_demand(), 15);
+}
+
+#[test]
+fn numbers_at_the_edges_are_errors_naming_the_field() {
+    // Demands that each fit the capacity but add up past u32: the line where the sum passes.
+    let max = u32::MAX;
+    let wide = VALID.replace("CAPACITY : 10", &format!("CAPACITY : {max}"));
+    let edit_wide = |line: usize, with: &str| {
+        let mut lines: Vec<&str> = wide.lines().collect();
+        lines[line - 1] = with;
+        lines.join("\n") + "\n"
+    };
+    let big = format!("3 {}", max - 5);
+    let msg = parse_error(&edit_wide(16, &big), 17, "DEMAND_SECTION");
+    assert!(
+        msg.contains("up to node 4 add up to") && msg.contains("u32"),
+        "{msg}"
+    );
+    let fits = format!("3 {}", max - 14);
+    assert_eq!(
+        parse(&edit_wide(16, &fits)).unwrap().total_demand(),
+        u64::from(max)
+    );
+    parse_error(&edit_wide(6, "CAPACITY : 4294967296"), 6, "CAPACITY");
+
+    // Coordinates up to 1e9 give exact costs; far beyond, the node's line is named.
+    let inst = parse(&edit(9, Some("2 1e9 -1e9"))).unwrap();
+    assert_eq!(inst.dist(0, 1), (2f64.sqrt() * 1e9).round());
+    let msg = parse_error(&edit(10, Some("3 4e15 0")), 10, "NODE_COORD_SECTION");
+    assert!(msg.contains("node 2") && msg.contains("2^53"), "{msg}");
 }
 
 #[test]
