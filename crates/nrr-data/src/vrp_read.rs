@@ -34,8 +34,10 @@ pub fn read_vrp(path: &Path) -> Result<Instance, DataError> {
 /// Rejected with an error naming the line and field: other edge weight types (`GEO`,
 /// `CEIL_2D`, ...), route-length limits (`DISTANCE`, `SERVICE_TIME`), a depot other than node 1
 /// or more than one depot, node ids outside `1..=DIMENSION`, missing or repeated nodes,
-/// non-finite coordinates, negative or non-integer demands, a customer demand of 0 or above
-/// `CAPACITY`, and missing headers or sections (those errors have line 0).
+/// non-finite coordinates, negative or non-integer demands, a demand above `CAPACITY`,
+/// demands adding up past `u32::MAX`, coordinates or weights so large that a solution's cost
+/// could pass 2^53 (costs would stop being exact), and missing headers or sections (those
+/// errors have line 0). A customer demand of 0 is a visit that loads nothing.
 ///
 /// Node `k` of the file becomes [`nrr_core::NodeId`] `k - 1`, so the depot is node 0.
 ///

@@ -154,7 +154,14 @@ pub(crate) fn environment(backend: &Backend) -> Result<Environment> {
         return Ok(a.env.clone());
     }
     let api = match backend {
+        #[cfg(feature = "tract")]
         Backend::Tract => ort_tract::api(),
+        #[cfg(not(feature = "tract"))]
+        Backend::Tract => {
+            return Err(NeuralError::Unavailable(
+                "this build of nrr-neural has no tract backend (cargo feature `tract`)".into(),
+            ));
+        }
         Backend::OnnxRuntime { library } => load_onnxruntime(library)?,
     };
     if !ort::set_api(api) {

@@ -58,6 +58,9 @@ pub enum NeuralError {
          or pass it explicitly"
     )]
     NoLibraryPath,
+    /// The backend asked for is not compiled into this build.
+    #[error("{0}")]
+    Unavailable(String),
     /// A second, different backend was requested in the same process (`ort` allows one).
     #[error(
         "the {active} backend is already active in this process; {requested} cannot be used as well \

@@ -177,7 +177,11 @@ impl PomoModel {
     /// `prefix` is accepted too.
     pub fn load(prefix: impl AsRef<Path>, backend: &Backend) -> Result<Self> {
         let json = metadata_path(prefix.as_ref());
-        let raw = read_meta(&json)?;
+        let text = read_text(
+            &json,
+            "the model metadata JSON written by training/export.py",
+        )?;
+        let (info, raw) = parse_meta(&text, &json)?;
         let [enc_path, dec_path] = graph_paths(
             &json,
             [
@@ -185,7 +189,6 @@ impl PomoModel {
                 (&raw.files.decoder, "the POMO decoder-step ONNX graph"),
             ],
         )?;
-        check_meta_names(&json, &raw)?;
 
         let env = environment(backend)?;
         let session = |path: &Path| open_session(&env, backend, path);
@@ -193,24 +196,6 @@ impl PomoModel {
         let decoder = session(&dec_path)?;
         check_session("encoder", &enc_path, &encoder, &raw.tensors.encoder)?;
         check_session("decoder", &dec_path, &decoder, &raw.tensors.decoder)?;
-
-        let info = ModelInfo {
-            name: raw.name,
-            dim: raw.architecture.dim,
-            layers: raw.architecture.layers,
-            heads: raw.architecture.heads,
-            n_train: raw.training.n_train,
-            training_steps: raw.training.steps,
-            improvement_vs_savings_pct_aug8: raw
-                .validation
-                .and_then(|v| v.improvement_vs_savings_pct_aug8),
-        };
-        if info.heads == 0 || !info.dim.is_multiple_of(info.heads) {
-            return Err(NeuralError::Metadata {
-                path: json,
-                message: format!("dim {} is not a multiple of heads {}", info.dim, info.heads),
-            });
-        }
         Ok(Self {
             info,
             backend: backend.clone(),
@@ -403,19 +388,55 @@ pub(crate) fn open_session(
     Ok(builder.commit_from_file(path)?)
 }
 
-fn read_meta(json: &Path) -> Result<RawMeta> {
-    read_json(
-        json,
-        "the model metadata JSON written by training/export.py",
-    )
+impl ModelInfo {
+    /// Parses and checks the text of a POMO model's JSON metadata as [`PomoModel::load`] does
+    /// before it opens the graphs (the tensor names, `dim` a multiple of `heads`); `path` names
+    /// the file in errors. Never panics, whatever the text.
+    ///
+    /// ```
+    /// use nrr_neural::ModelInfo;
+    /// let path = std::path::Path::new("models/pomo-n100.json");
+    /// let text = std::fs::read_to_string(
+    ///     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(path),
+    /// )?;
+    /// assert_eq!(ModelInfo::from_json(&text, path)?.name, "n100");
+    /// assert!(ModelInfo::from_json("{}", path).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_json(text: &str, path: &Path) -> Result<Self> {
+        parse_meta(text, path).map(|(info, _)| info)
+    }
 }
 
-/// Reads and parses a model's JSON metadata; `what` names the file in the not-found error.
-pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
-    json: &Path,
-    what: &'static str,
-) -> Result<T> {
-    let text = std::fs::read_to_string(json).map_err(|e| {
+/// Parses and checks POMO metadata: the info and the raw parts `load` needs.
+fn parse_meta(text: &str, json: &Path) -> Result<(ModelInfo, RawMeta)> {
+    let raw: RawMeta = parse_json(text, json)?;
+    check_meta_names(json, &raw)?;
+    let arch = &raw.architecture;
+    if arch.heads == 0 || !arch.dim.is_multiple_of(arch.heads) {
+        return Err(NeuralError::Metadata {
+            path: json.to_path_buf(),
+            message: format!("dim {} is not a multiple of heads {}", arch.dim, arch.heads),
+        });
+    }
+    let info = ModelInfo {
+        name: raw.name.clone(),
+        dim: arch.dim,
+        layers: arch.layers,
+        heads: arch.heads,
+        n_train: raw.training.n_train,
+        training_steps: raw.training.steps,
+        improvement_vs_savings_pct_aug8: raw
+            .validation
+            .as_ref()
+            .and_then(|v| v.improvement_vs_savings_pct_aug8),
+    };
+    Ok((info, raw))
+}
+
+/// Reads a model's JSON metadata file; `what` names the file in the not-found error.
+pub(crate) fn read_text(json: &Path, what: &'static str) -> Result<String> {
+    std::fs::read_to_string(json).map_err(|e| {
         if e.kind() == std::io::ErrorKind::NotFound {
             NeuralError::MissingFile {
                 path: json.to_path_buf(),
@@ -427,8 +448,12 @@ pub(crate) fn read_json<T: serde::de::DeserializeOwned>(
                 source: e,
             }
         }
-    })?;
-    serde_json::from_str(&text).map_err(|e| NeuralError::Metadata {
+    })
+}
+
+/// Parses a model's JSON metadata; `json` names the file in errors.
+pub(crate) fn parse_json<T: serde::de::DeserializeOwned>(text: &str, json: &Path) -> Result<T> {
+    serde_json::from_str(text).map_err(|e| NeuralError::Metadata {
         path: json.to_path_buf(),
         message: e.to_string(),
     })

@@ -13,7 +13,9 @@
 use super::features::{NODE_FEATURES, SG_FEATURES};
 use crate::backend::{Backend, environment};
 use crate::error::{NeuralError, Result};
-use crate::model::{RawGraph, check_session, graph_paths, metadata_path, open_session, read_json};
+use crate::model::{
+    RawGraph, check_session, graph_paths, metadata_path, open_session, parse_json, read_text,
+};
 use ort::session::Session;
 use ort::value::{Tensor, TensorRef};
 use serde::Deserialize;
@@ -38,6 +40,71 @@ pub struct NsfInfo {
     /// Validation Spearman rank correlation of predicted and achieved gains (per iteration,
     /// averaged), when the metadata has it.
     pub val_spearman: Option<f64>,
+}
+
+impl NsfInfo {
+    /// Parses and checks the text of a scorer's JSON metadata as [`NsfModel::load`] does
+    /// before it opens the graphs (feature lists, architecture, input names); `path` names the
+    /// file in errors. Never panics, whatever the text.
+    ///
+    /// ```
+    /// use nrr_neural::nsf::NsfInfo;
+    /// let path = std::path::Path::new("models/nsf-sisr.json");
+    /// let text = std::fs::read_to_string(
+    ///     std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../..").join(path),
+    /// )?;
+    /// assert_eq!(NsfInfo::from_json(&text, path)?.recreate, "sisr");
+    /// assert!(NsfInfo::from_json("[]", path).is_err());
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn from_json(text: &str, path: &Path) -> Result<Self> {
+        parse_meta(text, path).map(|(info, _)| info)
+    }
+}
+
+/// Parses and checks scorer metadata: the info and the raw parts `load` needs.
+fn parse_meta(text: &str, json: &Path) -> Result<(NsfInfo, RawMeta)> {
+    let raw: RawMeta = parse_json(text, json)?;
+    let meta_err = |message: String| NeuralError::Metadata {
+        path: json.to_path_buf(),
+        message,
+    };
+    if raw.features.node != NODE_FEATURES {
+        return Err(meta_err(format!(
+            "node features are {:?}, this build computes {:?}",
+            raw.features.node, NODE_FEATURES
+        )));
+    }
+    if raw.features.sg != SG_FEATURES {
+        return Err(meta_err(format!(
+            "SG features are {:?}, this build computes {:?}",
+            raw.features.sg, SG_FEATURES
+        )));
+    }
+    if raw.architecture.k == 0 || raw.architecture.dim == 0 {
+        return Err(meta_err(
+            "architecture.k and architecture.dim must be ≥ 1".into(),
+        ));
+    }
+    for (graph, spec, want) in [
+        ("encoder", &raw.tensors.encoder, &NSF_ENCODER_INPUTS[..]),
+        ("head", &raw.tensors.head, &NSF_HEAD_INPUTS[..]),
+    ] {
+        let names: Vec<&str> = spec.inputs.iter().map(|t| t.name.as_str()).collect();
+        if names != want {
+            return Err(meta_err(format!(
+                "{graph} inputs are {names:?}, expected {want:?}"
+            )));
+        }
+    }
+    let info = NsfInfo {
+        name: raw.name.clone(),
+        recreate: raw.recreate.clone(),
+        dim: raw.architecture.dim,
+        k: raw.architecture.k,
+        val_spearman: raw.validation.as_ref().and_then(|v| v.spearman),
+    };
+    Ok((info, raw))
 }
 
 #[derive(Deserialize)]
@@ -103,31 +170,11 @@ impl NsfModel {
     /// both graphs' interfaces against what this crate feeds.
     pub fn load(prefix: impl AsRef<Path>, backend: &Backend) -> Result<Self> {
         let json = metadata_path(prefix.as_ref());
-        let raw: RawMeta = read_json(
+        let text = read_text(
             &json,
             "the scorer metadata JSON written by training/nsf/export.py",
         )?;
-        let meta_err = |message: String| NeuralError::Metadata {
-            path: json.clone(),
-            message,
-        };
-        if raw.features.node != NODE_FEATURES {
-            return Err(meta_err(format!(
-                "node features are {:?}, this build computes {:?}",
-                raw.features.node, NODE_FEATURES
-            )));
-        }
-        if raw.features.sg != SG_FEATURES {
-            return Err(meta_err(format!(
-                "SG features are {:?}, this build computes {:?}",
-                raw.features.sg, SG_FEATURES
-            )));
-        }
-        if raw.architecture.k == 0 || raw.architecture.dim == 0 {
-            return Err(meta_err(
-                "architecture.k and architecture.dim must be ≥ 1".into(),
-            ));
-        }
+        let (info, raw) = parse_meta(&text, &json)?;
         let [enc_path, head_path] = graph_paths(
             &json,
             [
@@ -135,30 +182,13 @@ impl NsfModel {
                 (&raw.files.head, "the NSF SG-head ONNX graph"),
             ],
         )?;
-        for (graph, spec, want) in [
-            ("encoder", &raw.tensors.encoder, &NSF_ENCODER_INPUTS[..]),
-            ("head", &raw.tensors.head, &NSF_HEAD_INPUTS[..]),
-        ] {
-            let names: Vec<&str> = spec.inputs.iter().map(|t| t.name.as_str()).collect();
-            if names != want {
-                return Err(meta_err(format!(
-                    "{graph} inputs are {names:?}, expected {want:?}"
-                )));
-            }
-        }
         let env = environment(backend)?;
         let encoder = open_session(&env, backend, &enc_path)?;
         let head = open_session(&env, backend, &head_path)?;
         check_session("NSF encoder", &enc_path, &encoder, &raw.tensors.encoder)?;
         check_session("NSF head", &head_path, &head, &raw.tensors.head)?;
         Ok(Self {
-            info: NsfInfo {
-                name: raw.name,
-                recreate: raw.recreate,
-                dim: raw.architecture.dim,
-                k: raw.architecture.k,
-                val_spearman: raw.validation.and_then(|v| v.spearman),
-            },
+            info,
             encoder,
             head,
         })
