@@ -61,6 +61,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
+    nrr_data::check_writable(&args.out.join("probe.npz"))
+        .with_context(|| format!("the output folder {} cannot be written", args.out.display()))?;
     for path in &args.instances {
         let stem = path
             .file_stem()

@@ -215,6 +215,25 @@ fn bad_arguments_fail_before_running_anything() {
 
     assert!(!out.exists(), "nothing was written");
 
+    // A results folder that cannot be created fails before the savings or any run.
+    let a_file = dir.path().join("a-file");
+    std::fs::write(&a_file, b"").unwrap();
+    let start = std::time::Instant::now();
+    let output = nrr()
+        .arg("bench")
+        .arg("--instances")
+        .arg(&vrp)
+        .args(["--budget", "60", "--seeds", "1", "--out"])
+        .arg(a_file.join("results"))
+        .output()
+        .unwrap();
+    let err = failure(&output);
+    assert!(
+        err.contains("results folder") && err.contains("a-file"),
+        "{err}"
+    );
+    assert!(start.elapsed() < std::time::Duration::from_secs(30));
+
     let err = failure(
         &nrr()
             .args(["plot", "gaps"])
