@@ -32,8 +32,9 @@ fn variant(dir: &Path, name: &str, demand: impl Fn(usize, u32) -> u32) -> (PathB
     (path, inst)
 }
 
-/// Runs `nrr solve` and checks the written solution against `inst`; returns its cost.
-fn solve_and_check(vrp: &Path, inst: &Instance, args: &[&str]) -> f64 {
+/// Runs `nrr solve` and checks the written solution against `inst`; returns its cost and
+/// number of routes.
+fn solve_and_check(vrp: &Path, inst: &Instance, args: &[&str]) -> (f64, usize) {
     let sol = vrp.with_extension(format!("{}.sol", args.join("_").replace('-', "")));
     let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
         .arg("solve")
@@ -53,7 +54,7 @@ fn solve_and_check(vrp: &Path, inst: &Instance, args: &[&str]) -> f64 {
     written.solution.validate(inst).unwrap();
     let cost = written.solution.cost(inst);
     assert_eq!(Some(cost), summary["cost"].as_f64(), "{args:?}");
-    cost
+    (cost, written.solution.num_routes())
 }
 
 const RUNS: [&[&str]; 8] = [
@@ -118,4 +119,13 @@ fn zero_demand_customers_on_the_depot_are_each_visited_once() {
     for args in RUNS {
         solve_and_check(&vrp, &inst, args);
     }
+    // Savings merges them into existing routes at zero saving instead of giving each a route
+    // of its own: the same cost and routes as without them.
+    let savings = ["--method", "savings"];
+    let base_copy = dir.path().join("base.vrp");
+    std::fs::copy(shipped("X-n101-k25.vrp"), &base_copy).unwrap();
+    assert_eq!(
+        solve_and_check(&vrp, &inst, &savings),
+        solve_and_check(&base_copy, &base, &savings)
+    );
 }

@@ -10,7 +10,7 @@ use rayon::slice::ParallelSliceMut;
 ///
 /// Every customer starts in its own route. For each pair `(i, j)` where `j` is among the `k`
 /// nearest neighbours of `i` (or the reverse), the saving
-/// `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j)` is computed; pairs with `s > 0` are processed in
+/// `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j)` is computed; pairs with `s ≥ 0` are processed in
 /// decreasing order of saving (ties: smaller `i`, then smaller `j`, so runs are deterministic).
 /// A pair merges the two routes of `i` and `j` when both are route ends, the routes differ and
 /// their joint load fits the capacity. Customers never merged stay in single-customer routes.
@@ -73,7 +73,7 @@ impl Savings {
         merge_routes(problem, &pairs)
     }
 
-    /// Candidate pairs `(i, j)` with `i < j` and a positive saving, best first.
+    /// Candidate pairs `(i, j)` with `i < j` and a saving of at least 0, best first.
     fn sorted_pairs(&self, problem: &Problem) -> Vec<(f64, NodeId, NodeId)> {
         let inst = problem.instance();
         if inst.num_customers() < 2 {
@@ -91,7 +91,9 @@ impl Savings {
                 }
                 let (a, b) = if i < j { (i, j) } else { (j, i) };
                 let s = di + inst.dist(DEPOT, j) - self.lambda * inst.dist(i, j);
-                if s > 0.0 {
+                // A merge at zero saving costs nothing and saves a route (customers on the
+                // depot, e.g. zero-demand ones, have s = 0 with every neighbour).
+                if s >= 0.0 {
                     pairs.push((s, a, b));
                 }
             }
