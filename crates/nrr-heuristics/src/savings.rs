@@ -275,7 +275,9 @@ mod tests {
         let problem = Problem::new(inst);
         let sol = Solution::new(Savings::default().routes(&problem));
         sol.validate(problem.instance()).unwrap();
-        assert_eq!(sol.num_routes(), 2);
+        // s(1, 3) = 10 + 10 − 20 = 0: the depot lies between them, so joining 3 to the route
+        // of 1 and 2 costs nothing and saves a vehicle.
+        assert_eq!(sol.num_routes(), 1);
         assert_eq!(sol.cost(problem.instance()), 21.0 + 20.0);
     }
 
