@@ -58,6 +58,7 @@ pub(crate) mod test_support {
             method: method.into(),
             seed,
             budget_s,
+            solve_args: Vec::new(),
             cost,
             routes: 1,
             bks: None,

@@ -35,6 +35,10 @@ pub struct RunRecord {
     pub seed: u64,
     /// Time budget in seconds (reading the instance included).
     pub budget_s: f64,
+    /// The extra `nrr solve` arguments of the run (`nrr bench ... -- ARGS`), part of its key;
+    /// empty in records written before they were recorded.
+    #[serde(default)]
+    pub solve_args: Vec<String>,
     /// Final cost, recomputed from the routes by `nrr solve`.
     pub cost: f64,
     /// Number of routes of the final solution.
@@ -87,10 +91,12 @@ impl RunRecord {
             self.seed,
             self.budget_s,
         )
+        .with_solve_args(&self.solve_args)
     }
 }
 
-/// What identifies a run: (dataset, instance, method, seed, budget in milliseconds).
+/// What identifies a run: (dataset, instance, method, seed, budget in milliseconds, extra
+/// solve arguments).
 #[derive(Debug, Clone, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct RunKey {
     /// Data set (folder name).
@@ -103,10 +109,13 @@ pub struct RunKey {
     pub seed: u64,
     /// Budget in whole milliseconds (so that JSON round trips compare equal).
     pub budget_ms: u64,
+    /// The extra `nrr solve` arguments: the same method with other arguments is another run.
+    pub solve_args: Vec<String>,
 }
 
 impl RunKey {
-    /// The key of a run; the budget is rounded to milliseconds.
+    /// The key of a run without extra solve arguments; the budget is rounded to
+    /// milliseconds.
     pub fn new(dataset: &str, instance: &str, method: &str, seed: u64, budget_s: f64) -> Self {
         Self {
             dataset: dataset.to_string(),
@@ -114,7 +123,15 @@ impl RunKey {
             method: method.to_string(),
             seed,
             budget_ms: (budget_s * 1000.0).round() as u64,
+            solve_args: Vec::new(),
         }
+    }
+
+    /// The same key for a run with these extra solve arguments.
+    #[must_use]
+    pub fn with_solve_args(mut self, args: &[String]) -> Self {
+        self.solve_args = args.to_vec();
+        self
     }
 }
 
@@ -193,6 +210,8 @@ pub struct Job {
     pub seed: u64,
     /// Budget in seconds.
     pub budget_s: f64,
+    /// Extra arguments for its `nrr solve` command line.
+    pub solve_args: Vec<String>,
 }
 
 impl Job {
@@ -205,17 +224,19 @@ impl Job {
             self.seed,
             self.budget_s,
         )
+        .with_solve_args(&self.solve_args)
     }
 }
 
 /// Every run of the protocol, instance by instance, then seed by seed, then method by method
 /// (so that an interrupted benchmark leaves whole instances done). `budget_s` gives each
-/// instance its budget.
+/// instance its budget; every run gets the extra `solve_args`.
 pub fn all_jobs(
     instances: &[BenchInstance],
     methods: &[String],
     seeds: &[u64],
     budget_s: impl Fn(&BenchInstance) -> f64,
+    solve_args: &[String],
 ) -> Vec<Job> {
     let mut jobs = Vec::with_capacity(instances.len() * methods.len() * seeds.len());
     for instance in instances {
@@ -227,6 +248,7 @@ pub fn all_jobs(
                     method: method.clone(),
                     seed,
                     budget_s: budget,
+                    solve_args: solve_args.to_vec(),
                 });
             }
         }
@@ -365,7 +387,13 @@ mod tests {
     fn resume_plans_only_missing_runs() {
         let instances = [instance("a", 100), instance("b", 900)];
         let methods = ["savings".to_string(), "rr".to_string()];
-        let jobs = all_jobs(&instances, &methods, &[1, 2], |i| crate::paper_budget(i.n));
+        let jobs = all_jobs(
+            &instances,
+            &methods,
+            &[1, 2],
+            |i| crate::paper_budget(i.n),
+            &[],
+        );
         assert_eq!(jobs.len(), 8);
         assert_eq!(jobs[0].key(), RunKey::new("X", "a", "savings", 1, 60.0));
         assert_eq!(jobs[7].key(), RunKey::new("X", "b", "rr", 2, 120.0));
@@ -427,6 +455,36 @@ mod tests {
         let read = read_jsonl::<RunRecord>(&path).unwrap();
         assert_eq!(read.values, [a, b]);
         assert_eq!(read.bad_lines, [2]);
+    }
+
+    #[test]
+    fn other_solve_args_make_other_runs() {
+        let instances = [instance("a", 100)];
+        let methods = ["rr".to_string()];
+        let random = ["--scorer".to_string(), "random".to_string()];
+        let plain = all_jobs(&instances, &methods, &[1], |_| 5.0, &[]);
+        let with_random = all_jobs(&instances, &methods, &[1], |_| 5.0, &random);
+        assert_ne!(plain[0].key(), with_random[0].key());
+        // A record of the plain run does not count for the configured one, and the other way.
+        let done = record("X", "a", "rr", 1, 5.0, 10.0);
+        assert_eq!(done.key(), plain[0].key());
+        assert!(pending(&plain, std::slice::from_ref(&done)).is_empty());
+        assert_eq!(
+            pending(&with_random, std::slice::from_ref(&done)),
+            with_random
+        );
+        let mut configured = done;
+        configured.solve_args = random.to_vec();
+        assert!(pending(&with_random, std::slice::from_ref(&configured)).is_empty());
+        assert_eq!(pending(&plain, &[configured]), plain);
+    }
+
+    #[test]
+    fn records_from_before_solve_args_read_as_plain_runs() {
+        let mut json = serde_json::to_value(record("X", "a", "rr", 1, 5.0, 10.0)).unwrap();
+        json.as_object_mut().unwrap().remove("solve_args");
+        let old: RunRecord = serde_json::from_value(json).unwrap();
+        assert!(old.solve_args.is_empty());
     }
 
     #[test]

@@ -55,7 +55,6 @@ pub fn grace(budget_s: f64) -> Duration {
 #[derive(Debug, Clone)]
 pub struct Solver {
     exe: PathBuf,
-    extra: Vec<String>,
     cancel: Option<Arc<AtomicBool>>,
 }
 
@@ -64,7 +63,6 @@ impl Solver {
     pub fn new(exe: impl Into<PathBuf>) -> Self {
         Self {
             exe: exe.into(),
-            extra: Vec::new(),
             cancel: None,
         }
     }
@@ -74,13 +72,6 @@ impl Solver {
     /// not recorded.
     pub fn with_cancel(mut self, cancel: Arc<AtomicBool>) -> Self {
         self.cancel = Some(cancel);
-        self
-    }
-
-    /// Arguments appended to every `solve` command line of a run (e.g. `--model PATH` for a
-    /// method that needs one). They are not part of the resume key.
-    pub fn with_extra_args(mut self, args: Vec<String>) -> Self {
-        self.extra = args;
         self
     }
 
@@ -96,7 +87,7 @@ impl Solver {
             .arg("--json")
             .arg("--trajectory")
             .arg(trajectory)
-            .args(&self.extra);
+            .args(&job.solve_args);
         c
     }
 
@@ -196,6 +187,7 @@ pub fn make_record(
         method: job.method.clone(),
         seed: job.seed,
         budget_s: job.budget_s,
+        solve_args: job.solve_args.clone(),
         cost: json.cost,
         routes: json.routes,
         bks,
@@ -232,6 +224,7 @@ mod tests {
             method: "rr".into(),
             seed: 3,
             budget_s: 2.0,
+            solve_args: vec!["--scorer".into(), "random".into()],
         };
         let json: SolveJson = serde_json::from_str(
             r#"{"instance":"a","customers":10,"method":"rr","seed":3,"cost":99.0,"routes":2,

@@ -47,8 +47,9 @@ pub struct Args {
     /// Runs at the same time (1 keeps the timings clean: each run has the machine).
     #[arg(long, default_value_t = 1)]
     jobs: usize,
-    /// Extra arguments for every `nrr solve` run, after `--` (e.g. `-- --model PATH`); they
-    /// are not part of the resume key.
+    /// Extra arguments for every `nrr solve` run, after `--` (e.g. `-- --scorer random`). They
+    /// are part of each run's key and record: the same method with other arguments is another
+    /// run, so several configurations can share one results folder.
     #[arg(last = true, value_name = "SOLVE_ARGS")]
     solve_args: Vec<String>,
 }
@@ -372,9 +373,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let exe = std::env::current_exe().context("finding the nrr binary")?;
     // A stop request is passed on to the runs in flight, which stop and are not recorded.
     let stop = crate::signals::stop_flag()?;
-    let solver = Solver::new(exe)
-        .with_extra_args(args.solve_args.clone())
-        .with_cancel(stop.clone());
+    let solver = Solver::new(exe).with_cancel(stop.clone());
 
     let runs_path = args.out.join(RUNS_FILE);
     let existing = read_jsonl::<RunRecord>(&runs_path)?;
@@ -388,7 +387,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     let budget = args.budget;
-    let jobs = all_jobs(&instances, &methods, &seeds, |i| budget.seconds(i.n));
+    let jobs = all_jobs(
+        &instances,
+        &methods,
+        &seeds,
+        |i| budget.seconds(i.n),
+        &args.solve_args,
+    );
     let todo = pending(&jobs, &records);
     let expected_s = todo.iter().map(expected_ms).sum::<u64>() as f64 / 1000.0;
     eprintln!(

@@ -245,3 +245,53 @@ fn bad_arguments_fail_before_running_anything() {
     );
     assert!(err.contains("summary.json"), "{err}");
 }
+
+#[test]
+fn runs_with_other_solve_args_are_other_runs() {
+    // Regression: the extra solve arguments were left out of the resume key, so a second
+    // configuration in the same folder was taken as done.
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("results");
+    let run = |extra: &[&str]| {
+        let output = nrr()
+            .arg("bench")
+            .arg("--instances")
+            .arg(shipped("A-n32-k5.vrp"))
+            .args([
+                "--methods",
+                "nrr-heuristic",
+                "--seeds",
+                "1",
+                "--budget",
+                "1",
+            ])
+            .arg("--out")
+            .arg(&out)
+            .arg("--")
+            .args(extra)
+            .output()
+            .unwrap();
+        ok(&output);
+        String::from_utf8_lossy(&output.stderr).into_owned()
+    };
+    assert!(run(&["--scorer", "random"]).contains("0 already in"));
+    let second = run(&["--scorer", "potential"]);
+    assert!(
+        second.contains("0 already in") && second.contains("1 to run"),
+        "{second}"
+    );
+    assert!(run(&["--scorer", "random"]).contains(", 0 to run"));
+    let runs = lines(&out.join("runs.jsonl"));
+    let args: Vec<&serde_json::Value> = runs.iter().map(|r| &r["solve_args"]).collect();
+    assert_eq!(
+        args,
+        [
+            &serde_json::json!(["--scorer", "random"]),
+            &serde_json::json!(["--scorer", "potential"])
+        ]
+    );
+    // Each invocation's summary counts its own configuration only.
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"], 1);
+}
