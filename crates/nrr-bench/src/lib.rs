@@ -20,6 +20,7 @@ mod plot;
 mod process;
 mod record;
 mod run;
+mod shard;
 mod summary;
 
 pub use ausc::{CAP_FACTOR, PAPER_GRID_STEP, ausc, ausc_exact, cap, step_curve};
@@ -33,6 +34,7 @@ pub use record::{
     parse_trajectory_csv, pending, read_jsonl,
 };
 pub use run::{SolveJson, Solver, grace, make_record};
+pub use shard::Shard;
 pub use summary::{
     GroupStats, InstanceMethodStats, InstanceStats, MeanStd, Summary, markdown, summarise,
 };

@@ -44,6 +44,15 @@ pub struct Args {
     /// Results folder: runs.jsonl, savings.jsonl, summary.md, summary.json.
     #[arg(long, default_value = "bench-results", value_name = "RESULTS_DIR")]
     out: PathBuf,
+    /// Only the K-th of N disjoint slices of the runs (every N-th run, from the K-th), e.g. the
+    /// task of a Slurm array: `--shard $SLURM_ARRAY_TASK_ID/$SLURM_ARRAY_TASK_COUNT`.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<nrr_bench::Shard>,
+    /// Other results folders (e.g. those of the shards) whose runs count as done and go into
+    /// the summary; they are only read. Same command without `--shard`, plus `--include`
+    /// of every shard's folder: nothing left to run, and the summary of all.
+    #[arg(long, num_args = 1.., value_name = "RESULTS_DIR")]
+    include: Vec<PathBuf>,
     /// Runs at the same time (1 keeps the timings clean: each run has the machine).
     #[arg(long, default_value_t = 1)]
     jobs: usize,
@@ -378,7 +387,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let runs_path = args.out.join(RUNS_FILE);
     let existing = read_jsonl::<RunRecord>(&runs_path)?;
     warn_bad_lines(&runs_path, &existing.bad_lines);
-    let (mut records, repeated) = first_per_key(existing.values);
+    let mut found = existing.values;
+    for dir in &args.include {
+        let path = dir.join(RUNS_FILE);
+        if !path.is_file() {
+            bail!("--include {}: no {RUNS_FILE} in it", dir.display());
+        }
+        let other = read_jsonl::<RunRecord>(&path)?;
+        warn_bad_lines(&path, &other.bad_lines);
+        found.extend(other.values);
+    }
+    let (mut records, repeated) = first_per_key(found);
     if repeated > 0 {
         eprintln!(
             "warning: {}: {repeated} record(s) repeat a run already recorded; the first of each \
@@ -387,13 +406,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         );
     }
     let budget = args.budget;
-    let jobs = all_jobs(
+    let mut jobs = all_jobs(
         &instances,
         &methods,
         &seeds,
         |i| budget.seconds(i.n),
         &args.solve_args,
     );
+    if let Some(shard) = args.shard {
+        jobs = shard.select(&jobs);
+        eprintln!("nrr bench: shard {shard}: {} of the runs", jobs.len());
+    }
     let todo = pending(&jobs, &records);
     let expected_s = todo.iter().map(expected_ms).sum::<u64>() as f64 / 1000.0;
     eprintln!(
@@ -412,7 +435,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
     let mut failures = Vec::new();
     if !todo.is_empty() {
-        let savings = savings_costs(&solver, &instances, &args.out.join(SAVINGS_FILE))?;
+        // The savings reference only of the instances this invocation runs.
+        let needed: HashSet<(&str, &str)> = todo
+            .iter()
+            .map(|j| (j.instance.dataset.as_str(), j.instance.name.as_str()))
+            .collect();
+        let used: Vec<BenchInstance> = instances
+            .iter()
+            .filter(|i| needed.contains(&(i.dataset.as_str(), i.name.as_str())))
+            .cloned()
+            .collect();
+        let savings = savings_costs(&solver, &used, &args.out.join(SAVINGS_FILE))?;
         let (new, failed) = run_jobs(&solver, &todo, &savings, &args.out, args.jobs, &stop)?;
         records.extend(new);
         failures = failed;

@@ -295,3 +295,66 @@ fn runs_with_other_solve_args_are_other_runs() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["runs"], 1);
 }
+
+#[test]
+fn two_shards_cover_the_runs_once_and_include_merges_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let bench = |extra: &[&str], out: &Path| {
+        let output = nrr()
+            .arg("bench")
+            .arg("--instances")
+            .arg(shipped("A-n32-k5.vrp"))
+            .arg(shipped("X-n101-k25.vrp"))
+            .args(["--methods", "savings,nrr-heuristic", "--seeds", "1"])
+            .args(["--budget", "1", "--out"])
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        ok(&output);
+        String::from_utf8_lossy(&output.stderr).into_owned()
+    };
+    let (a, b, all) = (
+        dir.path().join("a"),
+        dir.path().join("b"),
+        dir.path().join("all"),
+    );
+    assert!(bench(&["--shard", "1/2"], &a).contains("shard 1/2: 2 of the runs"));
+    assert!(bench(&["--shard", "2/2"], &b).contains("shard 2/2: 2 of the runs"));
+    let key = |r: &serde_json::Value| format!("{} {} {}", r["instance"], r["method"], r["seed"]);
+    let mut keys: Vec<String> = lines(&a.join("runs.jsonl"))
+        .iter()
+        .chain(&lines(&b.join("runs.jsonl")))
+        .map(key)
+        .collect();
+    keys.sort();
+    keys.dedup();
+    assert_eq!(keys.len(), 4, "disjoint and complete: {keys:?}");
+
+    let merged = bench(
+        &["--include", a.to_str().unwrap(), b.to_str().unwrap()],
+        &all,
+    );
+    assert!(
+        merged.contains("4 already in") && merged.contains(", 0 to run"),
+        "{merged}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(all.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(summary["runs"], 4);
+    assert!(
+        !all.join("runs.jsonl").exists(),
+        "the included folders are only read"
+    );
+
+    let err = failure(
+        &nrr()
+            .args(["bench", "--instances"])
+            .arg(shipped("A-n32-k5.vrp"))
+            .args(["--shard", "3/2", "--out"])
+            .arg(&all)
+            .output()
+            .unwrap(),
+    );
+    assert!(err.contains("1 ≤ K ≤ N"), "{err}");
+}
