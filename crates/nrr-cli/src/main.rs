@@ -4,6 +4,7 @@ use clap::{Parser, Subcommand};
 
 mod bench;
 mod generate;
+mod models;
 mod plot;
 mod sg_data;
 mod signals;

@@ -48,8 +48,9 @@ impl fmt::Display for SolveMethod {
 #[derive(clap::Args, Debug)]
 pub struct NeuralArgs {
     /// POMO model for `--method nrr`: path prefix of `<prefix>.json` and its two ONNX graphs
-    /// [default: the repository's models/pomo-n100, trained at n = 100, partly on
-    /// sub-graph-shaped instances]
+    /// [default: the shipped pomo-n100 (trained at n = 100, partly on sub-graph-shaped
+    /// instances) from $NRR_MODELS, else models/ beside the binary, ../share/nrr/models, the
+    /// repository of a binary in target/, or ./models]
     #[arg(long)]
     model: Option<PathBuf>,
     /// Inference backend of the neural parts (`--method nrr`, `--scorer nsf`): tract (built
@@ -84,28 +85,18 @@ pub struct NeuralArgs {
 #[derive(clap::Args, Debug)]
 pub struct ScorerArgs {
     /// SG scorer of a loop method (rr, nrr-heuristic, nrr): random, potential or nsf
-    /// [default: the method's own: random for rr, potential for nrr-heuristic and nrr]
+    /// [default: the method's own: random for rr and nrr-heuristic, potential for nrr]
     #[arg(long)]
     scorer: Option<ScorerKind>,
     /// Neural scoring function for `--scorer nsf`: path prefix of `<prefix>.json` and its two
-    /// ONNX graphs [default: the repository's models/nsf-sisr, trained on the SISR sub-solver's
-    /// improvements]
+    /// ONNX graphs [default: the shipped nsf-sisr (trained on the SISR sub-solver's
+    /// improvements), found as for --model]
     #[arg(long, value_name = "PREFIX")]
     nsf_model: Option<PathBuf>,
     /// Random exploration of `--scorer nsf`: W · (std of the scores) · U[0, 1) added to each
     /// score.
     #[arg(long, value_name = "W", default_value_t = 0.0)]
     nsf_exploration: f64,
-}
-
-/// `models/<name>` of the repository this binary was built from, else `./models/<name>`.
-fn repo_model(name: &str) -> PathBuf {
-    let repo = PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../../models")).join(name);
-    if repo.with_extension("json").is_file() {
-        repo
-    } else {
-        PathBuf::from("models").join(name)
-    }
 }
 
 /// The scorer asked for, if any.
@@ -131,10 +122,11 @@ fn chosen_scorer(
     if kind != ScorerKind::Nsf && scorer.nsf_model.is_some() {
         anyhow::bail!("--nsf-model applies to --scorer nsf only, not to --scorer {kind}");
     }
-    let path = scorer
-        .nsf_model
-        .clone()
-        .unwrap_or_else(|| repo_model("nsf-sisr"));
+    let path = match &scorer.nsf_model {
+        Some(path) => path.clone(),
+        None if kind == ScorerKind::Nsf => crate::models::find_model("nsf-sisr")?,
+        None => PathBuf::new(), // not read by the other scorers
+    };
     let backend = neural.backend.resolve(neural.ort_lib.as_deref())?;
     if !(scorer.nsf_exploration.is_finite() && scorer.nsf_exploration >= 0.0) {
         anyhow::bail!("--nsf-exploration must be a number >= 0");
@@ -145,12 +137,6 @@ fn chosen_scorer(
     let built = nrr_neural::methods::scorer(kind, &path, &backend, scorer.nsf_exploration)
         .with_context(|| format!("loading the NSF model {}", path.display()))?;
     Ok(Some(built))
-}
-
-/// The shipped model for sub-graphs of ~100 customers: `models/pomo-n100` of the repository
-/// this binary was built from, else `./models/pomo-n100`.
-fn default_model() -> PathBuf {
-    repo_model("pomo-n100")
 }
 
 /// Runs `method` on `problem` until `stop` and returns the validated best solution.
@@ -169,7 +155,10 @@ pub fn solve<'a>(
         {
             anyhow::bail!("--sg-target, --pomo-starts and --pomo-samples must be at least 1");
         }
-        let path = neural.model.clone().unwrap_or_else(default_model);
+        let path = match &neural.model {
+            Some(path) => path.clone(),
+            None => crate::models::find_model("pomo-n100")?,
+        };
         let backend = neural.backend.resolve(neural.ort_lib.as_deref())?;
         let model = PomoModel::load(&path, &backend)
             .with_context(|| format!("loading the POMO model {}", path.display()))?;

@@ -1,0 +1,73 @@
+//! Where the binary finds its shipped models when no `--model` / `--nsf-model` is given.
+
+use anyhow::bail;
+use std::path::{Path, PathBuf};
+
+/// The environment variable naming a folder of models; when set, it is the only place looked.
+pub const MODELS_ENV: &str = "NRR_MODELS";
+
+/// The folders searched for a shipped model, in order: `$NRR_MODELS` alone when it is set;
+/// otherwise `models/` beside the executable, `../share/nrr/models` of an installed binary,
+/// the repository's `models/` for a binary in `target/<profile>/`, and `./models`.
+fn model_dirs(exe: Option<&Path>, env: Option<PathBuf>) -> Vec<PathBuf> {
+    if let Some(dir) = env {
+        return vec![dir];
+    }
+    let mut dirs = Vec::new();
+    if let Some(bin) = exe.and_then(Path::parent) {
+        dirs.push(bin.join("models"));
+        dirs.push(bin.join("../share/nrr/models"));
+        dirs.push(bin.join("../../models"));
+    }
+    dirs.push(PathBuf::from("models"));
+    dirs
+}
+
+/// The prefix of the shipped model `name` (e.g. `pomo-n100`): the first of [`model_dirs`]
+/// holding `<name>.json`, or an error listing every place looked.
+pub fn find_model(name: &str) -> anyhow::Result<PathBuf> {
+    let exe = std::env::current_exe().ok();
+    let env = std::env::var_os(MODELS_ENV).map(PathBuf::from);
+    let from_env = env.is_some();
+    let dirs = model_dirs(exe.as_deref(), env);
+    if let Some(dir) = dirs
+        .iter()
+        .find(|d| d.join(name).with_extension("json").is_file())
+    {
+        return Ok(dir.join(name));
+    }
+    let looked: Vec<String> = dirs.iter().map(|d| format!("  {}", d.display())).collect();
+    let hint = if from_env {
+        format!("(only {MODELS_ENV}, which is set)")
+    } else {
+        format!("(set {MODELS_ENV} to a folder of models, or pass the model's path)")
+    };
+    bail!(
+        "the shipped model {name} ({name}.json and its ONNX graphs) is not in any of these \
+         folders {hint}:\n{}",
+        looked.join("\n")
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_search_order() {
+        let exe = Path::new("/opt/nrr/bin/nrr");
+        let dirs = model_dirs(Some(exe), None);
+        assert_eq!(
+            dirs,
+            [
+                PathBuf::from("/opt/nrr/bin/models"),
+                PathBuf::from("/opt/nrr/bin/../share/nrr/models"),
+                PathBuf::from("/opt/nrr/bin/../../models"),
+                PathBuf::from("models"),
+            ]
+        );
+        let only = model_dirs(Some(exe), Some(PathBuf::from("/data/m")));
+        assert_eq!(only, [PathBuf::from("/data/m")]);
+        assert_eq!(model_dirs(None, None), [PathBuf::from("models")]);
+    }
+}
