@@ -139,7 +139,8 @@ pub struct RunResult {
 /// println!("{} after {} iterations", result.cost, result.stats.iterations);
 /// # Ok::<(), EngineError>(())
 /// ```
-/// (`examples/custom_strategy.rs` in the repository is a complete, runnable version.)
+/// (`crates/nrr/examples/custom_selector.rs` and `custom_recreate.rs` in the repository are
+/// complete, runnable programs.)
 pub struct Engine<'a> {
     problem: &'a Problem,
     init: Option<Box<dyn InitialSolution + 'a>>,

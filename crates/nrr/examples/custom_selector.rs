@@ -1,15 +1,11 @@
-//! Plugging a user-written selection policy into the engine next to the built-in strategies.
+//! Plugging a user-written selection policy into the `nrr-heuristic` preset.
 //!
 //! `FarthestFromDepot` ruins the sub-graph whose tours lie farthest from the depot on average
-//! (it ignores the scores); everything else is the `nrr-heuristic` configuration.
+//! (it ignores the scores); everything else is the preset, unchanged.
 //!
-//! Run with `cargo run --release -p nrr-heuristics --example custom_strategy`.
+//! Run with `cargo run --release -p nrr --example custom_selector`.
 
-use nrr_core::{
-    Engine, Keep, Problem, Selection, Selector, SolverRng, Stop, SubGraph, WorkingSolution,
-};
-use nrr_heuristics::accept::SimulatedAnnealing;
-use nrr_heuristics::{PotentialScorer, Savings, SisrRecreate, SweepSubGraphs};
+use nrr::prelude::*;
 use std::path::Path;
 
 /// Picks the SG whose tour centres are farthest from the depot on average.
@@ -49,22 +45,18 @@ impl Selector for FarthestFromDepot {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/X-n101-k25.vrp");
-    let problem = Problem::new(nrr_data::read_vrp(&path)?);
+    let problem = Problem::new(read_vrp(&path)?);
 
-    let result = Engine::new(&problem)
-        .with_init(Box::new(Savings::default()))
-        .with_subgraphs(Box::new(SweepSubGraphs::default().with_target(40)))
-        .with_scorer(Box::new(PotentialScorer::default()))
-        .with_selector(Box::new(FarthestFromDepot))
-        .with_recreate(Box::new(SisrRecreate::default()))
-        .with_acceptance(Box::new(SimulatedAnnealing::default()))
-        .with_stop(Stop::Iterations(200))
+    let result = preset(Method::NrrHeuristic, &problem)
+        .expect("nrr-heuristic is a loop method")
+        .with_selector(Box::new(FarthestFromDepot)) // ← yours; the rest is the preset
+        .with_stop(Stop::Iterations(50))
         .with_seed(7)
         .run()?;
 
     result.solution.validate(problem.instance())?;
     println!(
-        "{}: savings {} -> {} after {} iterations ({} improvements)",
+        "{}: initial {} -> {} after {} iterations ({} improvements)",
         problem.instance().name(),
         result.initial_cost,
         result.cost,

@@ -1,0 +1,65 @@
+//! `nrr`: Neural Ruin Recreate for capacitated vehicle routing, 100 to 30,000 customers.
+//!
+//! This crate is the way in: it re-exports the workspace's crates and gathers what a program
+//! needs into [`prelude`]. `cargo add nrr`, then
+//!
+//! ```
+//! use nrr::prelude::*;
+//!
+//! let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/A-n32-k5.vrp");
+//! let problem = Problem::new(read_vrp(&path)?);
+//! // The `nrr-heuristic` preset; any strategy of it can be swapped with `with_*`.
+//! let result = preset(Method::NrrHeuristic, &problem)
+//!     .expect("a loop method")
+//!     .with_stop(Stop::Iterations(20))
+//!     .with_seed(1)
+//!     .run()?;
+//! result.solution.validate(problem.instance())?;
+//! assert!(result.cost <= result.initial_cost);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Every step of the loop is a trait ([`InitialSolution`](prelude::InitialSolution),
+//! [`SubGraphBuilder`](prelude::SubGraphBuilder), [`Scorer`](prelude::Scorer),
+//! [`Selector`](prelude::Selector), [`Recreate`](prelude::Recreate),
+//! [`Acceptance`](prelude::Acceptance)); `docs/custom-strategy.md` and this crate's examples
+//! (`custom_selector`, `custom_recreate`) show how to write one.
+//!
+//! | module | crate | what it has |
+//! |---|---|---|
+//! | [`core`] | `nrr-core` | the model (instance, solution, sub-graphs), the strategy traits, the engine |
+//! | [`heuristics`] | `nrr-heuristics` | savings, sweep, SG builders, scorers, SISR and insertion recreates, acceptance rules, the named methods |
+//! | [`data`] | `nrr-data` | CVRPLIB `.vrp`/`.sol` reading and writing, BKS lookup, generators |
+//! | [`neural`] | `nrr-neural` (feature `neural`, on by default) | POMO recreate and the NSF scorer on ONNX models (tract or ONNX Runtime) |
+#![deny(missing_docs)]
+
+pub use nrr_core as core;
+pub use nrr_data as data;
+pub use nrr_heuristics as heuristics;
+#[cfg(feature = "neural")]
+pub use nrr_neural as neural;
+
+/// The names most programs use: `use nrr::prelude::*;`.
+///
+/// Names that two crates share are left out so that the glob import is never ambiguous:
+/// `Greedy` (a selector in [`core::select`] and an acceptance rule in
+/// [`heuristics::accept`]) and `Tour` (a tour of a solution in [`core`] and a POMO rollout in
+/// `neural`); reach them through their modules.
+pub mod prelude {
+    pub use nrr_core::select::{Disjoint, Multi, Sampling};
+    pub use nrr_core::{
+        AcceptContext, Acceptance, DEPOT, Engine, EngineError, Event, InitialSolution, Instance,
+        Keep, Metric, NodeId, Observer, Problem, Recreate, Route, RunResult, ScoreContext, Scorer,
+        Selection, Selector, Solution, SolverRng, Stop, StrategyError, SubGraph, SubGraphBuilder,
+        SubProblem, TourId, WorkingSolution,
+    };
+    pub use nrr_data::{read_sol, read_vrp, write_sol};
+    pub use nrr_heuristics::accept::{SimulatedAnnealing, ThresholdAccepting};
+    pub use nrr_heuristics::methods::{Method, engine as preset};
+    pub use nrr_heuristics::{
+        BestInsertion, Improved, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep,
+        SweepSubGraphs, TourKnn,
+    };
+    #[cfg(feature = "neural")]
+    pub use nrr_neural::{Backend, NsfScorer, PomoModel, PomoRecreate};
+}
