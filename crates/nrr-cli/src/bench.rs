@@ -400,8 +400,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (mut records, repeated) = first_per_key(found);
     if repeated > 0 {
         eprintln!(
-            "warning: {}: {repeated} record(s) repeat a run already recorded; the first of each \
-             is used",
+            "warning: {repeated} record(s) of {} or the --include folders repeat a run already \
+             recorded; the first of each is used",
             runs_path.display()
         );
     }

@@ -30,7 +30,7 @@
 //! | [`core`] | `nrr-core` | the model (instance, solution, sub-graphs), the strategy traits, the engine |
 //! | [`heuristics`] | `nrr-heuristics` | savings, sweep, SG builders, scorers, SISR and insertion recreates, acceptance rules, the named methods |
 //! | [`data`] | `nrr-data` | CVRPLIB `.vrp`/`.sol` reading and writing, BKS lookup, generators |
-//! | [`neural`] | `nrr-neural` (feature `neural`, on by default) | POMO recreate and the NSF scorer on ONNX models (tract or ONNX Runtime) |
+//! | `neural` | `nrr-neural` (feature `neural`, off by default: the ONNX backend is a large build) | POMO recreate and the NSF scorer on ONNX models (tract or ONNX Runtime) |
 #![deny(missing_docs)]
 
 pub use nrr_core as core;
