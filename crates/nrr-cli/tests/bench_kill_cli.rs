@@ -123,7 +123,10 @@ fn a_record_cut_short_by_a_kill_is_redone_once() {
     let again = bench(&out, "1,2", "1").output().unwrap();
     let stderr = ok(&again);
     assert!(stderr.contains(", 0 to run"), "{stderr}");
-    assert!(stderr.contains("1 record(s) repeat a run"), "{stderr}");
+    assert!(
+        stderr.contains("1 record(s) of") && stderr.contains("repeat a run"),
+        "{stderr}"
+    );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     assert_eq!(summary["runs"], 2);
