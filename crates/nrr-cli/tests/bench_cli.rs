@@ -1,18 +1,11 @@
 //! `nrr bench` and `nrr plot` end to end: a tiny benchmark, its records and summary, a rerun
 //! that runs nothing, the three plots, and bad arguments.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn nrr() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_nrr"))
-}
-
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
+use common::{nrr, read_json, shipped};
+use std::path::Path;
+use std::process::Output;
 
 fn ok(output: &Output) {
     assert!(
@@ -100,8 +93,7 @@ fn bench_records_summarises_resumes_and_plots() {
         md.contains("| data | X-n101-k25 | 100 | 1 | 27591 |"),
         "{md}"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = read_json(&out.join("summary.json"));
     assert_eq!(summary["runs"], 8);
     assert_eq!(summary["groups"].as_array().unwrap().len(), 2);
     assert!(String::from_utf8_lossy(&first.stdout).contains("Table 1"));
@@ -291,8 +283,7 @@ fn runs_with_other_solve_args_are_other_runs() {
         ]
     );
     // Each invocation's summary counts its own configuration only.
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = read_json(&out.join("summary.json"));
     assert_eq!(summary["runs"], 1);
 }
 
@@ -339,8 +330,7 @@ fn two_shards_cover_the_runs_once_and_include_merges_them() {
         merged.contains("4 already in") && merged.contains(", 0 to run"),
         "{merged}"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(all.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = read_json(&all.join("summary.json"));
     assert_eq!(summary["runs"], 4);
     assert!(
         !all.join("runs.jsonl").exists(),

@@ -2,20 +2,17 @@
 //! record, and `SIGTERM` during a run. The next invocation resumes with every run recorded
 //! exactly once.
 
+mod common;
+
+use common::{nrr, read_json, send_signal, shipped};
 use std::collections::HashSet;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
-
 /// `nrr bench` on A-n32-k5 with `nrr-heuristic`, the given seeds and budget.
 fn bench(out: &Path, seeds: &str, budget: &str) -> Command {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_nrr"));
+    let mut c = nrr();
     c.arg("bench")
         .arg("--instances")
         .arg(shipped("A-n32-k5.vrp"))
@@ -61,21 +58,13 @@ fn wait_for_records(out: &Path, child: &mut Child, at_least: usize) {
     }
 }
 
-fn kill(child: &Child, signal: &str) {
-    let status = Command::new("kill")
-        .args([&format!("-{signal}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-}
-
 #[test]
 fn sigkill_between_runs_then_resume_records_each_run_once() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().join("results");
     let mut child = bench(&out, "1,2,3,4", "1").spawn().unwrap();
     wait_for_records(&out, &mut child, 1);
-    kill(&child, "KILL");
+    send_signal(&child, "KILL");
     child.wait().unwrap();
     let before = records(&out);
     assert!((1..4).contains(&before.len()), "{}", before.len());
@@ -112,8 +101,7 @@ fn a_record_cut_short_by_a_kill_is_redone_once() {
     assert!(stderr.contains("skipped 1 unreadable line"), "{stderr}");
     assert!(stderr.contains("1 already in"), "{stderr}");
     seeds_once(&records(&out), &[1, 2]);
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = read_json(&out.join("summary.json"));
     assert_eq!(summary["runs"], 2);
 
     // A record appended twice (two benchmarks on one folder) counts once.
@@ -127,8 +115,7 @@ fn a_record_cut_short_by_a_kill_is_redone_once() {
         stderr.contains("1 record(s) of") && stderr.contains("repeat a run"),
         "{stderr}"
     );
-    let summary: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let summary: serde_json::Value = read_json(&out.join("summary.json"));
     assert_eq!(summary["runs"], 2);
 }
 
@@ -145,7 +132,7 @@ fn sigterm_stops_the_run_in_flight_and_records_nothing_for_it() {
     }
     std::thread::sleep(Duration::from_millis(500));
     let start = Instant::now();
-    kill(&child, "TERM");
+    send_signal(&child, "TERM");
     let output = child.wait_with_output().unwrap();
     // The child run is told to stop too; without that the bench would wait for its minute.
     assert!(

@@ -3,17 +3,14 @@
 
 use nalgebra::Point2;
 use nrr_core::{Instance, Metric};
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
+use common::{json, nrr, shipped};
+use std::path::Path;
+use std::process::Output;
 
 fn solve(vrp: &Path, sol: &Path, method: &str) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_nrr"))
+    nrr()
         .arg("solve")
         .arg(vrp)
         .args([
@@ -29,15 +26,6 @@ fn solve(vrp: &Path, sol: &Path, method: &str) -> Output {
         .arg(sol)
         .output()
         .unwrap()
-}
-
-fn summary(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).unwrap()
 }
 
 /// The cost of `routes` summed in integers (each edge `EUC_2D`-rounded).
@@ -75,7 +63,7 @@ fn coordinates_of_1e9_give_exact_costs() {
     nrr_data::write_vrp(&vrp, &inst, "coordinates up to 1e9").unwrap();
     let inst = nrr_data::read_vrp(&vrp).unwrap();
     for method in ["savings", "nrr-heuristic"] {
-        let s = summary(&solve(&vrp, &sol, method));
+        let s = json(&solve(&vrp, &sol, method));
         let written = nrr_data::read_sol(&sol).unwrap();
         written.solution.validate(&inst).unwrap();
         let exact = integer_cost(&inst, written.solution.routes());
@@ -108,7 +96,7 @@ fn demands_adding_up_to_u32_max_are_solved_and_one_more_is_refused() {
     let (vrp, sol) = (dir.path().join("heavy.vrp"), dir.path().join("heavy.sol"));
     nrr_data::write_vrp(&vrp, &inst, "demands summing to u32::MAX").unwrap();
     for method in ["savings", "sweep", "nrr-heuristic", "nrr"] {
-        summary(&solve(&vrp, &sol, method));
+        json(&solve(&vrp, &sol, method));
         let written = nrr_data::read_sol(&sol).unwrap();
         written.solution.validate(&inst).unwrap();
     }

@@ -1,30 +1,17 @@
 //! `nrr solve --scorer` on every loop method and `nrr sg-data` end to end.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+mod common;
 
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
+use common::{json, nrr, shipped};
+use std::process::Output;
 
 fn solve(args: &[&str]) -> Output {
     let vrp = shipped("X-n101-k25.vrp");
-    Command::new(env!("CARGO_BIN_EXE_nrr"))
+    nrr()
         .args(["solve", vrp.to_str().unwrap(), "--time", "60", "--json"])
         .args(args)
         .output()
         .unwrap()
-}
-
-fn json(out: &Output) -> serde_json::Value {
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
 }
 
 #[test]
@@ -82,7 +69,7 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
     let dir = tempfile::tempdir().unwrap();
     let vrp = shipped("X-n101-k25.vrp");
     let run = || {
-        Command::new(env!("CARGO_BIN_EXE_nrr"))
+        nrr()
             .args(["sg-data", "--instances", vrp.to_str().unwrap()])
             .args(["--iterations", "4", "--every", "2", "--max-groups", "5"])
             .args(["--out", dir.path().to_str().unwrap()])
@@ -112,7 +99,7 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("exists, skipped"));
     assert_eq!(std::fs::read(&file).unwrap(), bytes);
 
-    let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
+    let out = nrr()
         .args(["sg-data", "--instances", vrp.to_str().unwrap()])
         .args(["--recreate", "pomo", "--out", dir.path().to_str().unwrap()])
         .output()

@@ -1,27 +1,10 @@
 //! `nrr solve` end to end: outputs, reproducibility, bad input, Ctrl-C.
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output, Stdio};
+mod common;
+
+use common::{json, nrr, shipped};
+use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn nrr() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_nrr"))
-}
-
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
-
-fn json(output: &Output) -> serde_json::Value {
-    assert!(
-        output.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&output.stderr)
-    );
-    serde_json::from_slice(&output.stdout).expect("one JSON object on stdout")
-}
 
 #[test]
 fn writes_a_valid_solution_trajectory_and_json_summary() {

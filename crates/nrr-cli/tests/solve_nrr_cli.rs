@@ -1,28 +1,20 @@
 //! `nrr solve --method nrr`: the POMO method end to end on the shipped model.
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
+use common::{json, nrr, shipped};
+use std::path::Path;
+use std::process::Command;
 
 fn solve_nrr(extra: &[&str]) -> serde_json::Value {
     let vrp = shipped("A-n32-k5.vrp");
-    let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
+    let out = nrr()
         .args(["solve", vrp.to_str().unwrap(), "--method", "nrr"])
         .args(["--time", "60", "--iterations", "3", "--json"])
         .args(extra)
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "stderr: {}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    serde_json::from_slice(&out.stdout).expect("one JSON object on stdout")
+    json(&out)
 }
 
 #[test]
@@ -46,7 +38,7 @@ fn nrr_runs_on_onnxruntime_when_the_library_is_known() {
 #[test]
 fn a_missing_model_is_a_clear_error() {
     let vrp = shipped("A-n32-k5.vrp");
-    let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
+    let out = nrr()
         .args(["solve", vrp.to_str().unwrap(), "--method", "nrr"])
         .args(["--model", "/nonexistent/pomo-x", "--iterations", "1"])
         .output()

@@ -2,27 +2,12 @@
 //! `SIGTERM` behaves like Ctrl-C, a second signal ends the process at once, an unwritable
 //! `--out` or `--trajectory` fails before the search, a full disk leaves no truncated file.
 
-use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Output, Stdio};
+mod common;
+
+use common::{generate_mixed, nrr, send_signal, shipped, stderr};
+use std::path::Path;
+use std::process::{Child, Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn nrr() -> Command {
-    Command::new(env!("CARGO_BIN_EXE_nrr"))
-}
-
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
-
-fn signal(child: &Child, name: &str) {
-    let status = Command::new("kill")
-        .args([&format!("-{name}"), &child.id().to_string()])
-        .status()
-        .unwrap();
-    assert!(status.success());
-}
 
 fn spawn_solve(vrp: &Path, extra: &[&str]) -> Child {
     nrr()
@@ -34,10 +19,6 @@ fn spawn_solve(vrp: &Path, extra: &[&str]) -> Child {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap()
-}
-
-fn stderr(output: &Output) -> String {
-    String::from_utf8_lossy(&output.stderr).into_owned()
 }
 
 #[test]
@@ -56,7 +37,7 @@ fn sigterm_stops_early_and_still_writes_the_best_solution() {
     );
     std::thread::sleep(Duration::from_millis(1500));
     let start = Instant::now();
-    signal(&child, "TERM");
+    send_signal(&child, "TERM");
     let out = child.wait_with_output().unwrap();
     assert!(start.elapsed() < Duration::from_secs(30));
     assert!(out.status.success(), "{:?}: {}", out.status, stderr(&out));
@@ -75,24 +56,18 @@ fn a_second_signal_ends_the_process_at_once() {
     // check (reading, neighbour lists, the savings construction), so the second signal comes
     // while the first one is still pending.
     let dir = tempfile::tempdir().unwrap();
-    let generated = nrr()
-        .args(["generate", "--n", "20000", "--out"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(generated.status.success(), "{}", stderr(&generated));
-    let vrp = dir.path().join("mixed_n20000_s0_000.vrp");
+    let vrp = generate_mixed(dir.path(), 20_000);
     let sol = dir.path().join("never.sol");
     let mut child = spawn_solve(&vrp, &["--out", sol.to_str().unwrap()]);
     std::thread::sleep(Duration::from_millis(300));
-    signal(&child, "TERM");
+    send_signal(&child, "TERM");
     std::thread::sleep(Duration::from_millis(300));
     assert!(
         child.try_wait().unwrap().is_none(),
         "the run ended before the second signal: the test needs a slower start"
     );
     let start = Instant::now();
-    signal(&child, "INT");
+    send_signal(&child, "INT");
     let out = child.wait_with_output().unwrap();
     assert!(
         start.elapsed() < Duration::from_secs(3),
@@ -147,13 +122,7 @@ fn a_full_disk_leaves_the_old_file_and_no_partial_one() {
     let sol = dir.path().join("best.sol");
     let traj = dir.path().join("best.csv");
     std::fs::write(&sol, b"old solution\n").unwrap();
-    let generated = nrr()
-        .args(["generate", "--n", "1000", "--out"])
-        .arg(dir.path())
-        .output()
-        .unwrap();
-    assert!(generated.status.success(), "{}", stderr(&generated));
-    let vrp = dir.path().join("mixed_n1000_s0_000.vrp");
+    let vrp = generate_mixed(dir.path(), 1000);
     let script = format!(
         "trap '' XFSZ; ulimit -f 1; exec '{}' solve '{}' --method savings --out '{}' --trajectory '{}'",
         env!("CARGO_BIN_EXE_nrr"),

@@ -3,14 +3,10 @@
 //! visits each of them exactly once.
 
 use nrr_core::Instance;
-use std::path::{Path, PathBuf};
-use std::process::Command;
+mod common;
 
-fn shipped(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../data")
-        .join(name)
-}
+use common::{nrr, shipped};
+use std::path::{Path, PathBuf};
 
 /// X-n101-k25 with the demands `demand(customer, original)` gives, written to `dir`.
 fn variant(dir: &Path, name: &str, demand: impl Fn(usize, u32) -> u32) -> (PathBuf, Instance) {
@@ -36,7 +32,7 @@ fn variant(dir: &Path, name: &str, demand: impl Fn(usize, u32) -> u32) -> (PathB
 /// number of routes.
 fn solve_and_check(vrp: &Path, inst: &Instance, args: &[&str]) -> (f64, usize) {
     let sol = vrp.with_extension(format!("{}.sol", args.join("_").replace('-', "")));
-    let out = Command::new(env!("CARGO_BIN_EXE_nrr"))
+    let out = nrr()
         .arg("solve")
         .arg(vrp)
         .args(["--time", "60", "--iterations", "3", "--json", "--out"])
