@@ -1,0 +1,423 @@
+//! From a configuration to strategies, an engine and a run.
+
+use crate::sections::*;
+use crate::{ConfigError, SolverConfig};
+use nrr_core::select;
+use nrr_core::{
+    Acceptance, Engine, EngineError, Event, InitialSolution, Observer, Problem, Recreate, Restart,
+    RunResult, RunStats, Scorer, Selector, SolverRng, Stop, SubGraphBuilder, Trajectory,
+};
+use nrr_heuristics::{self as h, accept};
+use rand::SeedableRng;
+use std::path::PathBuf;
+use std::time::Instant;
+
+/// A function from a configured model name to the path prefix of its files.
+type FindModel<'r> = dyn Fn(&str) -> Result<PathBuf, String> + 'r;
+
+/// What building the learned parts needs beyond the configuration: where models are found and
+/// (feature `neural`) the inference backend.
+///
+/// The default takes a configured model as a path prefix as it is (`models/pomo-n100` reads
+/// `models/pomo-n100.json`) and runs models on the built-in backend. The `nrr` binary also
+/// finds its shipped models by name, beside the executable.
+pub struct Resources<'r> {
+    find_model: Box<FindModel<'r>>,
+    #[cfg(feature = "neural")]
+    backend: nrr_neural::Backend,
+}
+
+impl Default for Resources<'_> {
+    fn default() -> Self {
+        Self {
+            find_model: Box::new(|name| Ok(PathBuf::from(name))),
+            #[cfg(feature = "neural")]
+            backend: nrr_neural::Backend::default(),
+        }
+    }
+}
+
+impl<'r> Resources<'r> {
+    /// Resolves configured model names with `find` (name → path prefix, or why not).
+    #[must_use]
+    pub fn with_model_finder(
+        mut self,
+        find: impl Fn(&str) -> Result<PathBuf, String> + 'r,
+    ) -> Self {
+        self.find_model = Box::new(find);
+        self
+    }
+
+    /// Runs the models on `backend`.
+    #[cfg(feature = "neural")]
+    #[must_use]
+    pub fn with_backend(mut self, backend: nrr_neural::Backend) -> Self {
+        self.backend = backend;
+        self
+    }
+
+    #[cfg(feature = "neural")]
+    fn model(&self, what: &'static str, name: &str) -> Result<PathBuf, ConfigError> {
+        (self.find_model)(name).map_err(|message| ConfigError::Model {
+            what,
+            name: name.to_string(),
+            message,
+        })
+    }
+}
+
+impl SolverConfig {
+    /// The initial-solution strategy.
+    pub fn initial(&self) -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
+        self.validate()?;
+        Ok(build_init(&self.init))
+    }
+
+    /// The engine of the loop, without stop rule, seed or observers; a
+    /// [`ConfigError::NoSearch`] for a construction-only configuration (run it with
+    /// [`Self::solve`] or [`crate::construct`]). Every strategy is set, so the engine can be
+    /// given to [`Engine::run`] as it is or with some strategies replaced.
+    pub fn engine<'a>(
+        &self,
+        problem: &'a Problem,
+        resources: &Resources,
+    ) -> Result<Engine<'a>, ConfigError> {
+        self.validate()?;
+        let search = self.search.as_ref().ok_or(ConfigError::NoSearch)?;
+        let restart = search.restart.as_ref().map(|r| Restart {
+            after: r.after,
+            from: match r.from {
+                RestartFrom::Best => nrr_core::RestartFrom::Best,
+                RestartFrom::Fresh => nrr_core::RestartFrom::Fresh,
+            },
+        });
+        Ok(Engine::new(problem)
+            .with_init(build_init(&self.init))
+            .with_subgraphs(build_subgraphs(&search.subgraphs))
+            .with_scorer(build_scorer(&search.scorer, resources)?)
+            .with_selector(build_selector(&search.selector))
+            .with_recreate(build_recreate(&search.recreate, resources)?)
+            .with_acceptance(build_acceptance(&search.acceptance))
+            .with_restart(restart)
+            .with_tabu_tenure(search.tabu_tenure))
+    }
+
+    /// Runs the configuration on `problem` until `stop` (a construction-only one stops when it
+    /// has its solution) and returns the validated best solution.
+    pub fn solve<'a>(
+        &self,
+        problem: &'a Problem,
+        resources: &Resources,
+        stop: Stop,
+        seed: u64,
+        observers: Vec<Box<dyn Observer + 'a>>,
+    ) -> Result<RunResult, ConfigError> {
+        if self.is_construction() {
+            return Ok(construct(self.initial()?, problem, seed, observers)?);
+        }
+        let mut engine = self.engine(problem, resources)?;
+        for o in observers {
+            engine = engine.add_observer(o);
+        }
+        Ok(engine.with_stop(stop).with_seed(seed).run()?)
+    }
+}
+
+fn build_init(init: &InitConfig) -> Box<dyn InitialSolution + 'static> {
+    let Some(ls) = &init.local_search else {
+        return construction(&init.construction);
+    };
+    let search = h::GranularSearch::default().with_neighbours(ls.neighbours);
+    match &init.construction {
+        Construction::Savings(p) => Box::new(h::Improved::new(savings(p)).with_search(search)),
+        Construction::Sweep(p) => Box::new(h::Improved::new(sweep(p)).with_search(search)),
+    }
+}
+
+fn construction(c: &Construction) -> Box<dyn InitialSolution + 'static> {
+    match c {
+        Construction::Savings(p) => Box::new(savings(p)),
+        Construction::Sweep(p) => Box::new(sweep(p)),
+    }
+}
+
+fn savings(p: &SavingsParams) -> h::Savings {
+    let s = h::Savings::default().with_lambda(p.lambda);
+    match p.neighbours {
+        Some(k) => s.with_neighbours(k),
+        None => s,
+    }
+}
+
+fn sweep(p: &SweepParams) -> h::Sweep {
+    h::Sweep::default()
+        .with_direction(match p.direction {
+            Direction::Forward => h::SweepDirection::Forward,
+            Direction::Backward => h::SweepDirection::Backward,
+            Direction::Both => h::SweepDirection::Both,
+        })
+        .with_two_opt(p.two_opt)
+}
+
+fn build_subgraphs(c: &SubGraphsConfig) -> Box<dyn SubGraphBuilder + 'static> {
+    match c {
+        SubGraphsConfig::Sweep(p) => {
+            let b = h::SweepSubGraphs::default()
+                .with_target(p.target)
+                .with_tolerance(p.tolerance)
+                .with_disjoint(p.disjoint)
+                .with_starts(p.starts)
+                .with_min_tours(p.min_tours)
+                .with_max_share(p.max_share);
+            Box::new(match p.max_customers {
+                Some(m) => b.with_max_customers(m),
+                None => b,
+            })
+        }
+        SubGraphsConfig::TourKnn(p) => Box::new(h::TourKnn::default().with_k(p.k)),
+        SubGraphsConfig::AddNn(p) => Box::new(h::AddNn::default().with_target(p.target).with_rule(
+            match p.rule {
+                AddNnRule::Closest => h::AddNnRule::Closest,
+                AddNnRule::ReferenceK => h::AddNnRule::ReferenceK,
+            },
+        )),
+    }
+}
+
+fn potential(p: &PotentialParams) -> h::PotentialScorer {
+    h::PotentialScorer::default()
+        .with_geometry_weight(p.geometry_weight)
+        .with_mix_weight(p.mix_weight)
+        .with_staleness_weight(p.staleness_weight)
+        .with_slack_weight(p.slack_weight)
+        .with_noise(p.noise)
+        .with_fresh_window(p.fresh_window)
+        .with_half_life(p.half_life)
+}
+
+fn build_scorer(
+    c: &ScorerConfig,
+    resources: &Resources,
+) -> Result<Box<dyn Scorer + 'static>, ConfigError> {
+    Ok(match c {
+        ScorerConfig::Random => Box::new(h::RandomScorer),
+        ScorerConfig::Potential(p) => Box::new(potential(p)),
+        #[cfg(feature = "neural")]
+        ScorerConfig::Nsf(p) => {
+            let path = resources.model("NSF model", &p.model)?;
+            let model = nrr_neural::NsfModel::load(&path, &resources.backend).map_err(|e| {
+                ConfigError::Model {
+                    what: "NSF model",
+                    name: p.model.clone(),
+                    message: format!("loading {}: {e}", path.display()),
+                }
+            })?;
+            Box::new(nrr_neural::NsfScorer::new(model).with_exploration(p.exploration))
+        }
+        #[cfg(not(feature = "neural"))]
+        ScorerConfig::Nsf(_) => {
+            let _ = resources;
+            return Err(ConfigError::NeuralDisabled { part: "NSF scorer" });
+        }
+    })
+}
+
+fn build_selector(c: &SelectorConfig) -> Box<dyn Selector + 'static> {
+    match *c {
+        SelectorConfig::Greedy => Box::new(select::Greedy),
+        SelectorConfig::Sampling { temperature } => {
+            Box::new(select::Sampling::default().with_temperature(temperature))
+        }
+        SelectorConfig::Multi { count, temperature } => Box::new(
+            select::Multi::default()
+                .with_count(count)
+                .with_temperature(temperature),
+        ),
+        SelectorConfig::Disjoint { max } => Box::new(select::Disjoint::default().with_max(max)),
+    }
+}
+
+fn build_recreate(
+    c: &RecreateConfig,
+    resources: &Resources,
+) -> Result<Box<dyn Recreate + 'static>, ConfigError> {
+    Ok(match c {
+        RecreateConfig::BestInsertion(p) => {
+            Box::new(h::BestInsertion::default().with_order(match p.order {
+                InsertionOrder::Random => h::InsertionOrder::Random,
+                InsertionOrder::FarthestFirst => h::InsertionOrder::FarthestFirst,
+            }))
+        }
+        RecreateConfig::Sisr(p) => Box::new(
+            h::SisrRecreate::default()
+                .with_iterations(match p.iterations {
+                    Iterations::Fixed(n) => h::IterationBudget::Fixed(n),
+                    Iterations::PerCustomer(x) => h::IterationBudget::PerCustomer(x),
+                })
+                .with_avg_removed(p.avg_removed)
+                .with_max_string_len(p.max_string_len)
+                .with_split_rate(p.split_rate)
+                .with_split_depth(p.split_depth)
+                .with_blink_rate(p.blink_rate)
+                .with_temperatures(p.start_temperature, p.end_temperature)
+                .with_savings_start(p.savings_start)
+                .with_local_search(p.local_search)
+                .with_neighbours(p.neighbours),
+        ),
+        #[cfg(feature = "neural")]
+        RecreateConfig::Pomo(p) => {
+            let path = resources.model("POMO model", &p.model)?;
+            let model = nrr_neural::PomoModel::load(&path, &resources.backend).map_err(|e| {
+                ConfigError::Model {
+                    what: "POMO model",
+                    name: p.model.clone(),
+                    message: format!("loading {}: {e}", path.display()),
+                }
+            })?;
+            let mut r = nrr_neural::PomoRecreate::new(model)
+                .with_augmentation(p.augment)
+                .with_polish(p.polish)
+                .with_batch_rollouts(p.batch_rollouts);
+            if let Some(k) = p.starts {
+                r = r.with_starts(k);
+            }
+            if let Some(n) = p.samples {
+                r = r.sampling(n);
+            }
+            Box::new(r)
+        }
+        #[cfg(not(feature = "neural"))]
+        RecreateConfig::Pomo(_) => {
+            let _ = resources;
+            return Err(ConfigError::NeuralDisabled {
+                part: "POMO recreate",
+            });
+        }
+    })
+}
+
+fn build_acceptance(c: &AcceptanceConfig) -> Box<dyn Acceptance + 'static> {
+    match *c {
+        AcceptanceConfig::SimulatedAnnealing { initial, final_ } => Box::new(
+            accept::SimulatedAnnealing::default()
+                .with_initial(initial)
+                .with_final(final_),
+        ),
+        AcceptanceConfig::Greedy => Box::new(accept::Greedy),
+        AcceptanceConfig::Threshold { initial } => {
+            Box::new(accept::ThresholdAccepting::default().with_initial(initial))
+        }
+    }
+}
+
+/// Runs a construction heuristic alone, reported like an engine run with zero iterations: the
+/// solution is validated and its cost recomputed.
+pub fn construct<'a>(
+    mut init: Box<dyn InitialSolution + 'a>,
+    problem: &'a Problem,
+    seed: u64,
+    mut observers: Vec<Box<dyn Observer + 'a>>,
+) -> Result<RunResult, EngineError> {
+    let start = Instant::now();
+    let mut rng = SolverRng::seed_from_u64(seed);
+    let solution = init
+        .initial(problem, &mut rng)
+        .map_err(|source| EngineError::Strategy {
+            stage: "init",
+            name: init.name().to_string(),
+            source,
+        })?;
+    solution
+        .validate(problem.instance())
+        .map_err(|source| EngineError::Infeasible {
+            stage: "init",
+            name: init.name().to_string(),
+            source,
+        })?;
+    let cost = solution.cost(problem.instance());
+    let elapsed = start.elapsed();
+    let event = Event::Started { elapsed, cost };
+    let mut trajectory = Trajectory::default();
+    trajectory.observe(&event);
+    for o in &mut observers {
+        o.observe(&event);
+    }
+    Ok(RunResult {
+        solution,
+        cost,
+        initial_cost: cost,
+        trajectory,
+        stats: RunStats {
+            time_init: elapsed,
+            ..RunStats::default()
+        },
+        elapsed,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The configured defaults are the strategies' own defaults (so a section that names only
+    /// its kind means what the strategy's documentation says).
+    #[test]
+    fn section_defaults_are_the_strategy_defaults() {
+        let same = |a: &dyn std::fmt::Debug, b: &dyn std::fmt::Debug| {
+            assert_eq!(format!("{a:?}"), format!("{b:?}"));
+        };
+        same(&savings(&SavingsParams::default()), &h::Savings::default());
+        same(&sweep(&SweepParams::default()), &h::Sweep::default());
+        same(
+            &h::GranularSearch::default().with_neighbours(LocalSearchParams::default().neighbours),
+            &h::GranularSearch::default(),
+        );
+        same(
+            &potential(&PotentialParams::default()),
+            &h::PotentialScorer::default(),
+        );
+        let sg = SweepSubGraphsParams::default();
+        let built = h::SweepSubGraphs::default()
+            .with_target(sg.target)
+            .with_tolerance(sg.tolerance)
+            .with_disjoint(sg.disjoint)
+            .with_starts(sg.starts)
+            .with_min_tours(sg.min_tours)
+            .with_max_share(sg.max_share);
+        same(&built, &h::SweepSubGraphs::default());
+        same(
+            &h::TourKnn::default().with_k(TourKnnParams::default().k),
+            &h::TourKnn::default(),
+        );
+        let sisr = SisrParams::default();
+        let Iterations::PerCustomer(per) = sisr.iterations else {
+            panic!()
+        };
+        let built = h::SisrRecreate::default()
+            .with_iterations(h::IterationBudget::PerCustomer(per))
+            .with_avg_removed(sisr.avg_removed)
+            .with_max_string_len(sisr.max_string_len)
+            .with_split_rate(sisr.split_rate)
+            .with_split_depth(sisr.split_depth)
+            .with_blink_rate(sisr.blink_rate)
+            .with_temperatures(sisr.start_temperature, sisr.end_temperature)
+            .with_savings_start(sisr.savings_start)
+            .with_local_search(sisr.local_search)
+            .with_neighbours(sisr.neighbours);
+        same(&built, &h::SisrRecreate::default());
+        same(
+            &build_acceptance(&AcceptanceConfig::default()).name(),
+            &accept::SimulatedAnnealing::default().name(),
+        );
+        let AcceptanceConfig::SimulatedAnnealing { initial, final_ } = AcceptanceConfig::default()
+        else {
+            panic!()
+        };
+        same(
+            &accept::SimulatedAnnealing::default()
+                .with_initial(initial)
+                .with_final(final_),
+            &accept::SimulatedAnnealing::default(),
+        );
+    }
+}

@@ -1,0 +1,203 @@
+//! The named methods as configurations: the construction heuristics alone, the paper's RR
+//! baseline, the NRR configuration with the heuristic sub-solver, and the paper's NRR with
+//! POMO.
+
+use crate::sections::*;
+use crate::{ConfigError, SolverConfig};
+use std::fmt;
+use std::str::FromStr;
+
+/// A named configuration (`nrr solve --method NAME`, `nrr config show NAME`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[non_exhaustive]
+pub enum Preset {
+    /// Clarke-Wright savings alone.
+    Savings,
+    /// The sweep construction alone.
+    Sweep,
+    /// The paper's RR baseline: savings init, random scores, tour-kNN SGs, multi selection (8),
+    /// best-insertion recreate (farthest customer first: in random order it never improved a
+    /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
+    Rr,
+    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
+    /// improved by a granular local search over the whole instance, disjoint sweep SGs
+    /// (200 customers; at least 16 tours up to 1/8 of the customers), random scores,
+    /// disjoint selection (16), simulated annealing.
+    ///
+    /// Random scores measured best: the scorer only matters where an iteration has more SGs
+    /// than the 16 it takes (here: large instances with short tours). At 60 s, 1 thread,
+    /// seeds 1–3 (mean gap), Brussels1: random 1.55 %, learned NSF 1.71 %, potential 1.82 %;
+    /// Flanders1: 1.48 / 1.63 / 1.69 %; Antwerp1 and Ghent1 equal within the seed spread
+    /// (`docs/benchmarks.md`, "Learned SG scorer"). Scorers that rank by expected gain keep
+    /// returning to the same regions; a uniform choice spreads the work.
+    NrrHeuristic,
+    /// The paper's NRR: savings init, disjoint sweep SGs of the paper's 100 customers,
+    /// potential scores (the shipped NSF was trained on the SISR sub-solver's improvements,
+    /// not POMO's), disjoint selection of 16 SGs recreated in one batch by POMO (the shipped
+    /// `pomo-n100`), simulated annealing. Building it needs the feature `neural`.
+    Nrr,
+}
+
+/// Iterations without a new best after which the loop methods restart from the best solution
+/// (the paper's 25; restarting from the best beat fresh sweep solutions here).
+pub const RESTART_AFTER: u64 = 25;
+
+/// SG size of `nrr-heuristic`: 200 customers, not the paper's 100 (which suits POMO trained on
+/// N = 100). On X-n251/502/1001 at 10 s, sizes 50/100/150/200/250/300/400 were measured; 200–250
+/// were best (e.g. X-n502-k39: 1.64 % gap at 100, 0.19 % at 200 with 50 SISR iterations per
+/// customer).
+pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
+
+/// Fewest tours per SG of `nrr-heuristic` (SGs are sized in tours where tours are long). With
+/// the 200-customer target alone, Flanders2 (30,000 customers, ~117 per tour) got SGs of two
+/// tours, between which the sub-solver can exchange little: 6.80 % gap in 60 s (2 threads).
+/// At least 4 / 6 / 10 / 16 / 24 tours: 5.62 / 5.01 / 4.07 / 3.49 / 3.75 %; Brussels2 (~88
+/// per tour) 8.16 % with 2, 3.71 / 2.99 / 3.27 % with 10 / 16 / 24; Leuven2 (~87 per tour)
+/// 2.73 / 2.50 % with 10 / 16 (`docs/benchmarks.md`). Limited by
+/// [`NRR_HEURISTIC_SG_MAX_SHARE`] and [`NRR_HEURISTIC_SG_MAX_CUSTOMERS`].
+pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 16;
+
+/// Largest SG of `nrr-heuristic` that the tour minimum may build, in customers: the sub-solver's
+/// distance matrix of a 4,000-customer SG takes 128 MB (one per thread at a time), so tours of
+/// thousands of customers cannot make it grow without bound. No instance measured here reaches
+/// it (Flanders2's 16-tour SGs hold ~1,900 customers).
+pub const NRR_HEURISTIC_SG_MAX_CUSTOMERS: usize = 4000;
+
+/// Share of the customers up to which the tour minimum may grow an SG of `nrr-heuristic`
+/// (1/8). With 16 tours everywhere, X-n513-k21 (21 tours of 24) became one or two SGs and went
+/// from 0.35 % to 1.60 % at 30 s; with this cap no X instance (n ≤ 1,000) gets SGs beyond the
+/// size target, while Flanders2 (cap 3,750) and Brussels2 (2,000) keep their 16 tours.
+pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
+
+/// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
+/// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
+pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
+
+/// SG size of `nrr`: the paper's `n_target = 100`.
+pub const NRR_SG_TARGET: usize = 100;
+
+impl Preset {
+    /// Every preset, in the order of the list above.
+    pub const ALL: [Preset; 5] = [
+        Preset::Savings,
+        Preset::Sweep,
+        Preset::Rr,
+        Preset::NrrHeuristic,
+        Preset::Nrr,
+    ];
+
+    /// The name used on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Preset::Savings => "savings",
+            Preset::Sweep => "sweep",
+            Preset::Rr => "rr",
+            Preset::NrrHeuristic => "nrr-heuristic",
+            Preset::Nrr => "nrr",
+        }
+    }
+
+    /// The configuration.
+    pub fn config(self) -> SolverConfig {
+        let savings = InitConfig::default();
+        match self {
+            Preset::Savings => SolverConfig::construction(savings),
+            Preset::Sweep => SolverConfig::construction(InitConfig {
+                construction: Construction::Sweep(SweepParams::default()),
+                local_search: None,
+            }),
+            Preset::Rr => SolverConfig::with_search(
+                savings,
+                loop_of(
+                    SubGraphsConfig::TourKnn(TourKnnParams::default()),
+                    ScorerConfig::Random,
+                    SelectorConfig::Multi {
+                        count: 8,
+                        temperature: 1.0,
+                    },
+                    RecreateConfig::BestInsertion(BestInsertionParams {
+                        order: InsertionOrder::FarthestFirst,
+                    }),
+                ),
+            ),
+            Preset::NrrHeuristic => SolverConfig::with_search(
+                InitConfig {
+                    local_search: Some(LocalSearchParams::default()),
+                    ..savings
+                },
+                loop_of(
+                    SubGraphsConfig::Sweep(SweepSubGraphsParams {
+                        target: NRR_HEURISTIC_SG_TARGET,
+                        min_tours: NRR_HEURISTIC_SG_MIN_TOURS,
+                        max_customers: Some(NRR_HEURISTIC_SG_MAX_CUSTOMERS),
+                        max_share: NRR_HEURISTIC_SG_MAX_SHARE,
+                        ..SweepSubGraphsParams::default()
+                    }),
+                    ScorerConfig::Random,
+                    SelectorConfig::Disjoint { max: 16 },
+                    RecreateConfig::Sisr(SisrParams {
+                        iterations: Iterations::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+                        ..SisrParams::default()
+                    }),
+                ),
+            ),
+            Preset::Nrr => SolverConfig::with_search(
+                savings,
+                loop_of(
+                    SubGraphsConfig::Sweep(SweepSubGraphsParams {
+                        target: NRR_SG_TARGET,
+                        ..SweepSubGraphsParams::default()
+                    }),
+                    ScorerConfig::Potential(PotentialParams::default()),
+                    SelectorConfig::Disjoint { max: 16 },
+                    RecreateConfig::Pomo(PomoParams::default()),
+                ),
+            ),
+        }
+    }
+}
+
+/// The loop shared by the presets: simulated annealing, restart from the best after
+/// [`RESTART_AFTER`] iterations, the engine's tabu tenure.
+fn loop_of(
+    subgraphs: SubGraphsConfig,
+    scorer: ScorerConfig,
+    selector: SelectorConfig,
+    recreate: RecreateConfig,
+) -> SearchConfig {
+    SearchConfig {
+        tabu_tenure: nrr_core::Engine::DEFAULT_TABU_TENURE,
+        subgraphs,
+        scorer,
+        selector,
+        recreate,
+        acceptance: AcceptanceConfig::default(),
+        restart: Some(RestartConfig {
+            after: RESTART_AFTER,
+            from: RestartFrom::Best,
+        }),
+    }
+}
+
+impl fmt::Display for Preset {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for Preset {
+    type Err = ConfigError;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Preset::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                let names: Vec<&str> = Preset::ALL.iter().map(|m| m.name()).collect();
+                ConfigError::Invalid {
+                    key: "method".into(),
+                    message: format!("unknown method {s:?}; expected one of {}", names.join(", ")),
+                }
+            })
+    }
+}
