@@ -13,14 +13,12 @@
 
 use criterion::measurement::WallTime;
 use criterion::{BatchSize, BenchmarkGroup, Criterion, criterion_group, criterion_main};
+use nrr_config::{NRR_HEURISTIC_SG_TARGET, NRR_HEURISTIC_SISR_PER_CUSTOMER, Preset, Resources};
 use nrr_core::{
     InitialSolution, Problem, Recreate, Solution, SolverRng, Stop, SubGraphBuilder, SubProblem,
     WorkingSolution,
 };
 use nrr_data::{Distribution, GeneratorConfig, generate};
-use nrr_heuristics::methods::{
-    Method, NRR_HEURISTIC_SG_TARGET, NRR_HEURISTIC_SISR_PER_CUSTOMER, engine,
-};
 use nrr_heuristics::{
     BestInsertion, IterationBudget, Savings, SisrRecreate, SweepSubGraphs, TourKnn,
 };
@@ -130,14 +128,16 @@ fn engine_iteration(c: &mut Criterion) {
     let solution = savings_solution(&problem);
     let mut group = configure(c, "engine_iteration");
     for (name, method) in [
-        ("nrr_heuristic_x1001", Method::NrrHeuristic),
-        ("rr_x1001", Method::Rr),
+        ("nrr_heuristic_x1001", Preset::NrrHeuristic),
+        ("rr_x1001", Preset::Rr),
     ] {
         group.bench_function(name, |b| {
             b.iter_batched(
                 || solution.clone(),
                 |start| {
-                    let result = engine(method, &problem)
+                    let result = method
+                        .config()
+                        .engine(&problem, &Resources::default())
                         .expect("a loop method")
                         .with_initial_solution(start)
                         .with_stop(Stop::Iterations(1))

@@ -76,6 +76,7 @@ pub(crate) mod test_support {
             iterations: 0,
             peak_rss_kib: None,
             maxrss_kib: None,
+            config: None,
             trajectory: vec![],
         }
     }

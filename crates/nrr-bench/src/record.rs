@@ -76,6 +76,10 @@ pub struct RunRecord {
     /// resident size of the `nrr bench` image it was started from.
     #[serde(default)]
     pub maxrss_kib: Option<u64>,
+    /// The effective solver configuration that `nrr solve --json` reported (after the
+    /// method's preset and the extra arguments); absent in older records.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub config: Option<serde_json::Value>,
     /// The best cost each time it improved: seconds since the engine started, plus
     /// [`RunRecord::setup_s`].
     pub trajectory: Vec<TrajectoryPoint>,

@@ -42,6 +42,9 @@ pub struct SolveJson {
     /// The process's own peak resident memory in KiB (`VmHWM` at its end), if reported.
     #[serde(default)]
     pub peak_rss_kib: Option<u64>,
+    /// The effective configuration, if the binary reports it.
+    #[serde(default)]
+    pub config: Option<serde_json::Value>,
 }
 
 /// Extra seconds a child may run past its budget before it is killed: the larger of 60 s and
@@ -203,6 +206,7 @@ pub fn make_record(
         iterations: json.iterations,
         peak_rss_kib: json.peak_rss_kib.max(outcome.peak_rss_kib),
         maxrss_kib: outcome.maxrss_kib,
+        config: json.config.clone(),
         trajectory,
     }
 }

@@ -2,7 +2,6 @@
 //! child `nrr solve` process, resumable, with a Markdown and JSON summary.
 
 use anyhow::{Context, bail};
-use clap::Parser as _;
 use indicatif::{ProgressBar, ProgressStyle};
 use nrr_bench::{
     BenchInstance, Budget, Job, RUNS_FILE, RunKey, RunRecord, SAVINGS_FILE, SUMMARY_JSON,
@@ -27,7 +26,8 @@ pub struct Args {
     /// Only instances with at most this many customers.
     #[arg(long, value_name = "N")]
     max_n: Option<usize>,
-    /// Methods, comma-separated: any name `nrr solve --method` takes.
+    /// Methods, comma-separated: presets as `nrr solve --method` takes them (`nrr config
+    /// list`); `-- --set KEY=VALUE` changes them.
     #[arg(
         long,
         value_delimiter = ',',
@@ -63,26 +63,12 @@ pub struct Args {
     solve_args: Vec<String>,
 }
 
-/// Checks a method name against what `nrr solve --method` accepts (whatever that is in this
-/// binary), so that a typo fails before any run starts.
+/// Checks a method name against the presets, so that a typo fails before any run starts.
 fn check_method(method: &str) -> anyhow::Result<()> {
-    match crate::Cli::try_parse_from(["nrr", "solve", "x.vrp", "--method", method]) {
-        Err(e)
-            if matches!(
-                e.kind(),
-                clap::error::ErrorKind::InvalidValue | clap::error::ErrorKind::ValueValidation
-            ) =>
-        {
-            let text = e.to_string();
-            let reason = text
-                .lines()
-                .next()
-                .unwrap_or("")
-                .trim_start_matches("error: ");
-            bail!("--methods: {reason}")
-        }
-        _ => Ok(()),
-    }
+    method
+        .parse::<nrr_config::Preset>()
+        .map(drop)
+        .map_err(|e| anyhow::anyhow!("--methods: {e}"))
 }
 
 fn check_args(args: &Args) -> anyhow::Result<()> {
@@ -236,8 +222,8 @@ fn savings_costs(
 fn expected_ms(job: &Job) -> u64 {
     let construction = job
         .method
-        .parse::<nrr_heuristics::methods::Method>()
-        .is_ok_and(|m| m.is_construction());
+        .parse::<nrr_config::Preset>()
+        .is_ok_and(|m| m.config().is_construction());
     if construction {
         100
     } else {

@@ -3,6 +3,7 @@
 use clap::{Parser, Subcommand};
 
 mod bench;
+mod config;
 mod generate;
 mod models;
 mod plot;
@@ -24,6 +25,8 @@ enum Command {
     Generate(generate::Args),
     /// Solve one CVRPLIB instance and report cost, gap to BKS and iterations.
     Solve(solve::Args),
+    /// Print, list or check solver configurations (the presets behind `--method`).
+    Config(config::Args),
     /// Run the paper's evaluation protocol: instances × methods × seeds, AUSC, gap tables.
     Bench(bench::Args),
     /// Draw SVG pictures: a solution's routes, run trajectories, per-instance gaps.
@@ -38,6 +41,7 @@ fn main() -> std::process::ExitCode {
     let result = match cli.command {
         Command::Generate(args) => generate::run(args),
         Command::Solve(args) => solve::run(args),
+        Command::Config(args) => config::run(args),
         Command::Bench(args) => bench::run(args),
         Command::Plot(args) => plot::run(args),
         Command::SgData(args) => sg_data::run(args),

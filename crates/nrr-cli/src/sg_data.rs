@@ -8,8 +8,8 @@
 use anyhow::{Context, bail};
 use ndarray::{Array1, ArrayView1, ArrayView2};
 use ndarray_npy::NpzWriter;
+use nrr_config::{NRR_HEURISTIC_SISR_PER_CUSTOMER, Preset, Resources};
 use nrr_core::{Problem, Recreate, Scorer, Stop};
-use nrr_heuristics::methods::{self, Method, NRR_HEURISTIC_SISR_PER_CUSTOMER};
 use nrr_heuristics::{IterationBudget, PotentialScorer, SisrRecreate};
 use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
 use nrr_neural::nsf::labels::{LabelSchedule, LabelledSgs, LabellingScorer};
@@ -95,8 +95,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             sink.clone(),
         );
         let error = scorer.error_slot();
-        let engine = methods::engine(Method::NrrHeuristic, &problem)
-            .expect("a loop method")
+        let engine = Preset::NrrHeuristic
+            .config()
+            .engine(&problem, &Resources::default())?
             .with_scorer(Box::new(scorer))
             .with_stop(Stop::Iterations(args.iterations))
             .with_seed(args.seed);

@@ -2,14 +2,15 @@
 
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
+use nrr_config::SolverConfig;
 use nrr_core::{Event, Observer, Problem, RunResult, Stop};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
-mod neural;
-use neural::{NeuralArgs, ScorerArgs, SolveMethod, solve};
+mod config;
+use config::{Chosen, ConfigArgs};
 
 /// Arguments of `nrr solve`.
 #[derive(clap::Args, Debug)]
@@ -25,13 +26,8 @@ pub struct Args {
     /// Seed of the random number generator.
     #[arg(long, default_value_t = 1)]
     seed: u64,
-    /// Method: savings, sweep, rr, nrr-heuristic or nrr (POMO recreate).
-    #[arg(long, default_value = "nrr-heuristic")]
-    method: SolveMethod,
     #[command(flatten)]
-    scorer: ScorerArgs,
-    #[command(flatten)]
-    neural: NeuralArgs,
+    config: ConfigArgs,
     /// Write the best solution as a CVRPLIB `.sol` file.
     #[arg(long)]
     out: Option<PathBuf>,
@@ -48,7 +44,8 @@ pub struct Args {
 struct Summary<'a> {
     instance: &'a str,
     customers: usize,
-    method: String,
+    /// The preset's name, or `config` for `--config FILE`.
+    method: &'a str,
     seed: u64,
     cost: f64,
     routes: usize,
@@ -67,6 +64,8 @@ struct Summary<'a> {
     setup_seconds: f64,
     /// Peak resident memory of this process in KiB (`VmHWM`, Linux only).
     peak_rss_kib: Option<u64>,
+    /// The effective configuration (after `--set` and the shorthand flags).
+    config: &'a SolverConfig,
 }
 
 /// Shows the best cost and the budget used on a terminal.
@@ -116,6 +115,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // first check, and the initial solution is reported.
     let interrupted = crate::signals::stop_flag()?;
     check_args(&args)?;
+    let chosen = args.config.chosen()?;
+    let resources = args.config.resources(&chosen.config)?;
     let instance = nrr_data::read_vrp(&args.instance)?;
     let bks = nrr_data::find_bks(&args.instance)
         .with_context(|| format!("looking up the BKS of {}", args.instance.display()))?;
@@ -133,15 +134,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .progress_chars("=> "),
     );
     let observers: Vec<Box<dyn Observer>> = vec![Box::new(ProgressObserver { bar: bar.clone() })];
-    let result = solve(
-        args.method,
-        &args.neural,
-        &args.scorer,
-        &problem,
-        Stop::any(rules),
-        args.seed,
-        observers,
-    )?;
+    let result =
+        chosen
+            .config
+            .solve(&problem, &resources, Stop::any(rules), args.seed, observers)?;
     bar.finish_and_clear();
 
     if let Some(path) = &args.out {
@@ -152,6 +148,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let summary = summarise(
         &args,
+        &chosen,
         &problem,
         &result,
         bks.map(|b| b.cost),
@@ -168,6 +165,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 
 fn summarise<'a>(
     args: &'a Args,
+    chosen: &'a Chosen,
     problem: &'a Problem,
     result: &RunResult,
     bks: Option<f64>,
@@ -178,7 +176,7 @@ fn summarise<'a>(
     Summary {
         instance: problem.instance().name(),
         customers: problem.instance().num_customers(),
-        method: args.method.to_string(),
+        method: &chosen.name,
         seed: args.seed,
         cost: result.cost,
         routes: result.solution.num_routes(),
@@ -193,6 +191,7 @@ fn summarise<'a>(
         solution_file: args.out.as_deref(),
         setup_seconds: setup.as_secs_f64(),
         peak_rss_kib: peak_rss_kib(),
+        config: &chosen.config,
     }
 }
 

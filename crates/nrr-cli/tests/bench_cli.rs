@@ -282,6 +282,12 @@ fn runs_with_other_solve_args_are_other_runs() {
             &serde_json::json!(["--scorer", "potential"])
         ]
     );
+    // Every record carries the effective configuration its run reported.
+    let kinds: Vec<&serde_json::Value> = runs
+        .iter()
+        .map(|r| &r["config"]["search"]["scorer"]["kind"])
+        .collect();
+    assert_eq!(kinds, ["random", "potential"]);
     // Each invocation's summary counts its own configuration only.
     let summary: serde_json::Value = read_json(&out.join("summary.json"));
     assert_eq!(summary["runs"], 1);

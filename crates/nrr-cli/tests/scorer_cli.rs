@@ -46,11 +46,11 @@ fn scorer_flags_that_do_not_apply_are_errors() {
         (&["--method", "savings", "--scorer", "nsf"], "loop methods"),
         (
             &["--scorer", "potential", "--nsf-model", "x"],
-            "--scorer nsf only",
+            "nsf scorer only",
         ),
-        (&["--nsf-model", "x"], "need --scorer nsf"),
-        (&["--nsf-exploration", "1"], "need --scorer nsf"),
-        (&["--scorer", "best"], "unknown scorer"),
+        (&["--nsf-model", "x"], "--scorer nsf"),
+        (&["--nsf-exploration", "1"], "--scorer nsf"),
+        (&["--scorer", "best"], "unknown variant `best`"),
     ];
     for (args, want) in cases {
         let out = solve(args);

@@ -31,6 +31,12 @@ pub enum ConfigError {
         /// The allowed range and the value found.
         message: String,
     },
+    /// A method name that is not a [`Preset`](crate::Preset).
+    #[error("unknown method {name:?}; expected one of savings, sweep, rr, nrr-heuristic, nrr")]
+    UnknownPreset {
+        /// The name given.
+        name: String,
+    },
     /// `KEY=VALUE` could not be applied.
     #[error("--set {assignment}: {message}")]
     Set {

@@ -135,7 +135,8 @@ fn culprit(text: &str) -> Option<String> {
         T::deserialize(toml::Value::Table(t.clone())).is_ok()
     }
     let root: toml::Table = toml::from_str(text).ok()?;
-    let sections: [(&str, &str, fn(&toml::Table) -> bool); 6] = [
+    type Check = fn(&toml::Table) -> bool;
+    let sections: [(&str, &str, Check); 6] = [
         ("init", "construction", check::<sections::Construction>),
         ("search", "subgraphs", check::<sections::SubGraphsConfig>),
         ("search", "scorer", check::<sections::ScorerConfig>),

@@ -192,12 +192,8 @@ impl FromStr for Preset {
         Preset::ALL
             .into_iter()
             .find(|m| m.name() == s)
-            .ok_or_else(|| {
-                let names: Vec<&str> = Preset::ALL.iter().map(|m| m.name()).collect();
-                ConfigError::Invalid {
-                    key: "method".into(),
-                    message: format!("unknown method {s:?}; expected one of {}", names.join(", ")),
-                }
+            .ok_or_else(|| ConfigError::UnknownPreset {
+                name: s.to_string(),
             })
     }
 }

@@ -330,6 +330,39 @@ pub enum SelectorConfig {
     },
 }
 
+impl SubGraphsConfig {
+    /// The `kind` name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            SubGraphsConfig::Sweep(_) => "sweep",
+            SubGraphsConfig::TourKnn(_) => "tour-knn",
+            SubGraphsConfig::AddNn(_) => "add-nn",
+        }
+    }
+}
+
+impl ScorerConfig {
+    /// The `kind` name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            ScorerConfig::Random => "random",
+            ScorerConfig::Potential(_) => "potential",
+            ScorerConfig::Nsf(_) => "nsf",
+        }
+    }
+}
+
+impl RecreateConfig {
+    /// The `kind` name.
+    pub fn kind(&self) -> &'static str {
+        match self {
+            RecreateConfig::BestInsertion(_) => "best-insertion",
+            RecreateConfig::Sisr(_) => "sisr",
+            RecreateConfig::Pomo(_) => "pomo",
+        }
+    }
+}
+
 fn one() -> f64 {
     1.0
 }

@@ -17,4 +17,3 @@ pub use savings::Savings;
 pub use scoring::{PotentialScorer, RandomScorer, SgSignals};
 pub use subgraphs::{AddNn, AddNnRule, SweepSubGraphs, TourKnn};
 pub use sweep::{Sweep, SweepDirection};
-pub mod methods;

@@ -8,8 +8,9 @@
 //!   rollouts, optionally on its 8 symmetric copies, and the cheapest rollout under the real
 //!   metric replaces the sub-graph's tours when it is cheaper;
 //! - [`NsfScorer`] implements [`nrr_core::Scorer`] with a trained neural scoring function
-//!   ([`nsf`]: node encoder once per instance, SG head per iteration);
-//! - [`methods`] assembles the paper's `nrr` configuration around it.
+//!   ([`nsf`]: node encoder once per instance, SG head per iteration).
+//!
+//! The paper's `nrr` configuration around them is a preset of `nrr-config`.
 //!
 //! Inference runs through the `ort` crate on one of two backends chosen at run time
 //! ([`Backend`]): `tract` (pure Rust, the default, nothing installed) or Microsoft's ONNX
@@ -25,7 +26,6 @@
 
 mod backend;
 mod error;
-pub mod methods;
 mod model;
 pub mod nsf;
 mod recreate;

@@ -117,13 +117,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let problem = Problem::new(read_vrp(&path)?);
 
     // The `rr` preset (random SGs, several per iteration), with this recreate.
-    let run = |seed| {
-        preset(Method::Rr, &problem)
-            .expect("rr is a loop method")
+    let run = |seed| -> Result<RunResult, Box<dyn std::error::Error>> {
+        Ok(Preset::Rr
+            .config()
+            .engine(&problem, &Resources::default())?
             .with_recreate(Box::new(NearestNeighbour { tries: 8 })) // ← yours
             .with_stop(Stop::Iterations(300))
             .with_seed(seed)
-            .run()
+            .run()?)
     };
     let result = run(3)?;
     result.solution.validate(problem.instance())?;

@@ -47,8 +47,9 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/X-n101-k25.vrp");
     let problem = Problem::new(read_vrp(&path)?);
 
-    let result = preset(Method::NrrHeuristic, &problem)
-        .expect("nrr-heuristic is a loop method")
+    let result = Preset::NrrHeuristic
+        .config()
+        .engine(&problem, &Resources::default())?
         .with_selector(Box::new(FarthestFromDepot)) // ← yours; the rest is the preset
         .with_stop(Stop::Iterations(50))
         .with_seed(7)

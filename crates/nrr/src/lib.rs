@@ -8,9 +8,10 @@
 //!
 //! let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/A-n32-k5.vrp");
 //! let problem = Problem::new(read_vrp(&path)?);
-//! // The `nrr-heuristic` preset; any strategy of it can be swapped with `with_*`.
-//! let result = preset(Method::NrrHeuristic, &problem)
-//!     .expect("a loop method")
+//! // The `nrr-heuristic` preset as an engine; any strategy of it can be swapped with `with_*`.
+//! let result = Preset::NrrHeuristic
+//!     .config()
+//!     .engine(&problem, &Resources::default())?
 //!     .with_stop(Stop::Iterations(20))
 //!     .with_seed(1)
 //!     .run()?;
@@ -23,16 +24,20 @@
 //! [`SubGraphBuilder`](prelude::SubGraphBuilder), [`Scorer`](prelude::Scorer),
 //! [`Selector`](prelude::Selector), [`Recreate`](prelude::Recreate),
 //! [`Acceptance`](prelude::Acceptance)); `docs/custom-strategy.md` and this crate's examples
-//! (`custom_selector`, `custom_recreate`) show how to write one.
+//! (`custom_selector`, `custom_recreate`) show how to write one. A whole configuration is
+//! data ([`config::SolverConfig`]): written and read as TOML, changed key by key, the same one
+//! that `nrr solve --config` runs.
 //!
 //! | module | crate | what it has |
 //! |---|---|---|
 //! | [`core`] | `nrr-core` | the model (instance, solution, sub-graphs), the strategy traits, the engine |
-//! | [`heuristics`] | `nrr-heuristics` | savings, sweep, SG builders, scorers, SISR and insertion recreates, acceptance rules, the named methods |
+//! | [`heuristics`] | `nrr-heuristics` | savings, sweep, SG builders, scorers, SISR and insertion recreates, acceptance rules |
+//! | [`config`] | `nrr-config` | `SolverConfig` (TOML, `set`), the presets (`savings`, `sweep`, `rr`, `nrr-heuristic`, `nrr`), building and running them |
 //! | [`data`] | `nrr-data` | CVRPLIB `.vrp`/`.sol` reading and writing, BKS lookup, generators |
 //! | `neural` | `nrr-neural` (feature `neural`, off by default: the ONNX backend is a large build) | POMO recreate and the NSF scorer on ONNX models (tract or ONNX Runtime) |
 #![deny(missing_docs)]
 
+pub use nrr_config as config;
 pub use nrr_core as core;
 pub use nrr_data as data;
 pub use nrr_heuristics as heuristics;
@@ -46,6 +51,7 @@ pub use nrr_neural as neural;
 /// [`heuristics::accept`]) and `Tour` (a tour of a solution in [`core`] and a POMO rollout in
 /// `neural`); reach them through their modules.
 pub mod prelude {
+    pub use nrr_config::{ConfigError, Preset, Resources, SolverConfig};
     pub use nrr_core::select::{Disjoint, Multi, Sampling};
     pub use nrr_core::{
         AcceptContext, Acceptance, DEPOT, Engine, EngineError, Event, InitialSolution, Instance,
@@ -55,7 +61,6 @@ pub mod prelude {
     };
     pub use nrr_data::{read_sol, read_vrp, write_sol};
     pub use nrr_heuristics::accept::{SimulatedAnnealing, ThresholdAccepting};
-    pub use nrr_heuristics::methods::{Method, engine as preset};
     pub use nrr_heuristics::{
         BestInsertion, Improved, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep,
         SweepSubGraphs, TourKnn,
