@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// What can go wrong while benchmarking, reading results or drawing.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum BenchError {
     /// A file could not be read or written.
     #[error("{}: {source}", path.display())]

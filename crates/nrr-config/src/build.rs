@@ -4,13 +4,11 @@ use crate::sections::*;
 use crate::{ConfigError, SolverConfig};
 use nrr_core::select;
 use nrr_core::{
-    Acceptance, Engine, EngineError, Event, InitialSolution, Observer, Problem, Recreate, Restart,
-    RunResult, RunStats, Scorer, Selector, SolverRng, Stop, SubGraphBuilder, Trajectory,
+    Acceptance, Engine, InitialSolution, Observer, Problem, Recreate, Restart, RunResult, Scorer,
+    Selector, Stop, SubGraphBuilder, construct,
 };
 use nrr_heuristics::{self as h, accept};
-use rand::SeedableRng;
 use std::path::PathBuf;
-use std::time::Instant;
 
 /// A function from a configured model name to the path prefix of its files.
 type FindModel<'r> = dyn Fn(&str) -> Result<PathBuf, String> + 'r;
@@ -75,7 +73,7 @@ impl SolverConfig {
 
     /// The engine of the loop, without stop rule, seed or observers; a
     /// [`ConfigError::NoSearch`] for a construction-only configuration (run it with
-    /// [`Self::solve`] or [`crate::construct`]). Every strategy is set, so the engine can be
+    /// [`Self::solve`] or [`nrr_core::construct`]). Every strategy is set, so the engine can be
     /// given to [`Engine::run`] as it is or with some strategies replaced.
     pub fn engine<'a>(
         &self,
@@ -303,56 +301,11 @@ fn build_acceptance(c: &AcceptanceConfig) -> Box<dyn Acceptance + 'static> {
                 .with_initial(initial)
                 .with_final(final_),
         ),
-        AcceptanceConfig::Greedy => Box::new(accept::Greedy),
+        AcceptanceConfig::HillClimbing => Box::new(accept::HillClimbing),
         AcceptanceConfig::Threshold { initial } => {
             Box::new(accept::ThresholdAccepting::default().with_initial(initial))
         }
     }
-}
-
-/// Runs a construction heuristic alone, reported like an engine run with zero iterations: the
-/// solution is validated and its cost recomputed.
-pub fn construct<'a>(
-    mut init: Box<dyn InitialSolution + 'a>,
-    problem: &'a Problem,
-    seed: u64,
-    mut observers: Vec<Box<dyn Observer + 'a>>,
-) -> Result<RunResult, EngineError> {
-    let start = Instant::now();
-    let mut rng = SolverRng::seed_from_u64(seed);
-    let solution = init
-        .initial(problem, &mut rng)
-        .map_err(|source| EngineError::Strategy {
-            stage: "init",
-            name: init.name().to_string(),
-            source,
-        })?;
-    solution
-        .validate(problem.instance())
-        .map_err(|source| EngineError::Infeasible {
-            stage: "init",
-            name: init.name().to_string(),
-            source,
-        })?;
-    let cost = solution.cost(problem.instance());
-    let elapsed = start.elapsed();
-    let event = Event::Started { elapsed, cost };
-    let mut trajectory = Trajectory::default();
-    trajectory.observe(&event);
-    for o in &mut observers {
-        o.observe(&event);
-    }
-    Ok(RunResult {
-        solution,
-        cost,
-        initial_cost: cost,
-        trajectory,
-        stats: RunStats {
-            time_init: elapsed,
-            ..RunStats::default()
-        },
-        elapsed,
-    })
 }
 
 #[cfg(test)]

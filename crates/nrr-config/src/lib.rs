@@ -34,7 +34,7 @@ mod presets;
 pub mod sections;
 mod validate;
 
-pub use build::{Resources, construct};
+pub use build::Resources;
 pub use error::ConfigError;
 pub use presets::{
     NRR_HEURISTIC_SG_MAX_CUSTOMERS, NRR_HEURISTIC_SG_MAX_SHARE, NRR_HEURISTIC_SG_MIN_TOURS,

@@ -514,8 +514,10 @@ pub enum AcceptanceConfig {
         #[serde(default = "sa_final", rename = "final")]
         final_: f64,
     },
-    /// Only candidates no worse than the current solution.
-    Greedy,
+    /// Only candidates no worse than the current solution (`kind = "greedy"` is read as this
+    /// too).
+    #[serde(alias = "greedy")]
+    HillClimbing,
     /// Threshold accepting: candidates worse by less than a threshold that shrinks linearly
     /// to 0 over the budget.
     Threshold {

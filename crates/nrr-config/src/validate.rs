@@ -153,7 +153,7 @@ fn validate_search(s: &SearchConfig) -> Result<(), ConfigError> {
             c.non_negative("initial", initial)?;
             c.non_negative("final", final_)?;
         }
-        AcceptanceConfig::Greedy => {}
+        AcceptanceConfig::HillClimbing => {}
         AcceptanceConfig::Threshold { initial } => c.non_negative("initial", initial)?,
     }
     if let Some(r) = &s.restart {

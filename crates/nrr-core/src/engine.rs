@@ -33,6 +33,7 @@ pub struct Restart {
 
 /// Why a run failed.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum EngineError {
     /// A required strategy was not set.
     #[error("the engine has no {0} strategy (set it with Engine::with_{0})")]
@@ -76,6 +77,7 @@ pub enum EngineError {
 
 /// Counters and per-stage times of a run.
 #[derive(Debug, Clone, Default, PartialEq)]
+#[non_exhaustive]
 pub struct RunStats {
     /// Iterations done.
     pub iterations: u64,
@@ -103,6 +105,7 @@ pub struct RunStats {
 
 /// The outcome of a run.
 #[derive(Debug, Clone)]
+#[non_exhaustive]
 pub struct RunResult {
     /// The best solution found, validated.
     pub solution: Solution,
@@ -141,6 +144,7 @@ pub struct RunResult {
 /// ```
 /// (`crates/nrr/examples/custom_selector.rs` and `custom_recreate.rs` in the repository are
 /// complete, runnable programs.)
+#[must_use = "an engine does nothing until `run` is called"]
 pub struct Engine<'a> {
     problem: &'a Problem,
     init: Option<Box<dyn InitialSolution + 'a>>,
@@ -183,8 +187,8 @@ impl<'a> Engine<'a> {
     }
 
     /// Sets the initial-solution strategy.
-    pub fn with_init(mut self, init: Box<dyn InitialSolution + 'a>) -> Self {
-        self.init = Some(init);
+    pub fn with_init(mut self, init: impl InitialSolution + 'a) -> Self {
+        self.init = Some(Box::new(init));
         self
     }
 
@@ -196,32 +200,32 @@ impl<'a> Engine<'a> {
     }
 
     /// Sets the SG construction strategy.
-    pub fn with_subgraphs(mut self, builder: Box<dyn SubGraphBuilder + 'a>) -> Self {
-        self.subgraphs = Some(builder);
+    pub fn with_subgraphs(mut self, builder: impl SubGraphBuilder + 'a) -> Self {
+        self.subgraphs = Some(Box::new(builder));
         self
     }
 
     /// Sets the SG scoring strategy.
-    pub fn with_scorer(mut self, scorer: Box<dyn Scorer + 'a>) -> Self {
-        self.scorer = Some(scorer);
+    pub fn with_scorer(mut self, scorer: impl Scorer + 'a) -> Self {
+        self.scorer = Some(Box::new(scorer));
         self
     }
 
     /// Sets the SG selection strategy.
-    pub fn with_selector(mut self, selector: Box<dyn Selector + 'a>) -> Self {
-        self.selector = Some(selector);
+    pub fn with_selector(mut self, selector: impl Selector + 'a) -> Self {
+        self.selector = Some(Box::new(selector));
         self
     }
 
     /// Sets the recreate strategy.
-    pub fn with_recreate(mut self, recreate: Box<dyn Recreate + 'a>) -> Self {
-        self.recreate = Some(recreate);
+    pub fn with_recreate(mut self, recreate: impl Recreate + 'a) -> Self {
+        self.recreate = Some(Box::new(recreate));
         self
     }
 
     /// Sets the acceptance rule.
-    pub fn with_acceptance(mut self, acceptance: Box<dyn Acceptance + 'a>) -> Self {
-        self.acceptance = Some(acceptance);
+    pub fn with_acceptance(mut self, acceptance: impl Acceptance + 'a) -> Self {
+        self.acceptance = Some(Box::new(acceptance));
         self
     }
 
@@ -250,8 +254,8 @@ impl<'a> Engine<'a> {
     }
 
     /// Adds an observer of the run's events.
-    pub fn add_observer(mut self, observer: Box<dyn Observer + 'a>) -> Self {
-        self.observers.push(observer);
+    pub fn add_observer(mut self, observer: impl Observer + 'a) -> Self {
+        self.observers.push(Box::new(observer));
         self
     }
 

@@ -66,6 +66,7 @@ pub enum Metric {
 
 /// Why an [`Instance`] could not be built.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum InstanceError {
     /// The instance has no customer.
     #[error("the instance has no customers")]

@@ -11,6 +11,7 @@
 //!   [`SubProblem`] turns a ruined [`SubGraph`] into a standalone CVRP).
 #![deny(missing_docs)]
 
+mod construct;
 mod engine;
 mod instance;
 mod neighbours;
@@ -22,6 +23,7 @@ mod stop;
 mod strategy;
 mod subgraph;
 
+pub use construct::construct;
 pub use engine::{Engine, EngineError, Restart, RestartFrom, RunResult, RunStats};
 pub use instance::{DEPOT, ExplicitMatrix, Instance, InstanceError, Metric, NodeId};
 pub use neighbours::NeighbourLists;

@@ -5,6 +5,7 @@ use std::time::Duration;
 
 /// Something that happened during a run.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum Event {
     /// The initial solution is ready.
     Started {
@@ -47,9 +48,21 @@ pub enum Event {
 }
 
 /// Receives the events of a run (progress bars, logging, trajectory recording).
-pub trait Observer {
+pub trait Observer: Send {
     /// Called for each event, in order.
     fn observe(&mut self, event: &Event);
+}
+
+impl<T: Observer + ?Sized> Observer for &mut T {
+    fn observe(&mut self, event: &Event) {
+        (**self).observe(event);
+    }
+}
+
+impl<T: Observer + ?Sized> Observer for Box<T> {
+    fn observe(&mut self, event: &Event) {
+        (**self).observe(event);
+    }
 }
 
 /// One point of the anytime trajectory.

@@ -144,6 +144,8 @@ impl Default for Multi {
 
 impl Multi {
     /// Number of SGs drawn (default 8).
+    ///
+    /// A count of 0 is raised to 1.
     pub fn with_count(mut self, count: usize) -> Self {
         self.count = count.max(1);
         self
@@ -192,6 +194,8 @@ impl Default for Disjoint {
 
 impl Disjoint {
     /// Maximum number of SGs per iteration (default 16).
+    ///
+    /// A maximum of 0 is raised to 1.
     pub fn with_max(mut self, max: usize) -> Self {
         self.max = max.max(1);
         self

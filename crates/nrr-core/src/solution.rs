@@ -8,6 +8,7 @@ pub type Route = Vec<NodeId>;
 
 /// What makes a [`Solution`] infeasible for an [`Instance`].
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
 pub enum SolutionError {
     /// A route names a node that is not a customer of the instance (the depot or an id > n).
     #[error("route {route} visits unknown customer {customer} (customers are 1..={n})")]

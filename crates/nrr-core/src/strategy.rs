@@ -2,6 +2,11 @@
 //!
 //! Every trait takes `&mut self` so strategies may keep state (caches, temperatures, models),
 //! and an explicit [`SolverRng`] so that a run is reproducible from its seed.
+//!
+//! Every trait requires `Send`, so that an engine (and the strategies in it) can be moved to
+//! or run on another thread, e.g. one run per seed with `std::thread::scope`. The traits are
+//! also implemented for `&mut T` and `Box<T>`: hand the engine `&mut my_strategy` to keep it
+//! and read its statistics after the run.
 
 use crate::solution::Solution;
 use crate::state::{Problem, WorkingSolution};
@@ -15,7 +20,7 @@ pub type SolverRng = rand_chacha::ChaCha8Rng;
 pub type StrategyError = Box<dyn std::error::Error + Send + Sync>;
 
 /// Builds the first solution (and, on restarts from scratch, fresh ones).
-pub trait InitialSolution {
+pub trait InitialSolution: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
@@ -28,7 +33,7 @@ pub trait InitialSolution {
 }
 
 /// Cuts the current solution into candidate sub-graphs.
-pub trait SubGraphBuilder {
+pub trait SubGraphBuilder: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
@@ -43,6 +48,7 @@ pub trait SubGraphBuilder {
 
 /// What a scorer knows about the search besides the SGs.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct ScoreContext {
     /// Iterations done so far.
     pub iteration: u64,
@@ -50,8 +56,18 @@ pub struct ScoreContext {
     pub progress: f64,
 }
 
+impl ScoreContext {
+    /// The context after `iteration` iterations with `progress` of the budget used.
+    pub fn new(iteration: u64, progress: f64) -> Self {
+        Self {
+            iteration,
+            progress,
+        }
+    }
+}
+
 /// Estimates each SG's improvement potential (higher = more promising).
-pub trait Scorer {
+pub trait Scorer: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
@@ -86,7 +102,7 @@ pub struct Selection {
 }
 
 /// Picks the SGs to ruin and recreate from their scores.
-pub trait Selector {
+pub trait Selector: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
@@ -102,7 +118,7 @@ pub trait Selector {
 }
 
 /// Rebuilds a batch of ruined SGs, each as a standalone CVRP.
-pub trait Recreate {
+pub trait Recreate: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
@@ -120,6 +136,7 @@ pub trait Recreate {
 
 /// The costs an acceptance rule decides on.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct AcceptContext {
     /// Cost of the candidate solution.
     pub candidate: f64,
@@ -133,8 +150,27 @@ pub struct AcceptContext {
     pub num_customers: usize,
 }
 
+impl AcceptContext {
+    /// The context of one decision.
+    pub fn new(
+        candidate: f64,
+        current: f64,
+        best: f64,
+        progress: f64,
+        num_customers: usize,
+    ) -> Self {
+        Self {
+            candidate,
+            current,
+            best,
+            progress,
+            num_customers,
+        }
+    }
+}
+
 /// Decides whether the candidate replaces the current solution.
-pub trait Acceptance {
+pub trait Acceptance: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
@@ -144,3 +180,64 @@ pub trait Acceptance {
     /// Called when the engine restarts the search; rules with a schedule may reset it.
     fn restarted(&mut self) {}
 }
+
+/// `impl Trait for &mut T` and `impl Trait for Box<T>` forwarding every method.
+macro_rules! forward {
+    ($trait:ident { $(fn $method:ident(&mut self $(, $arg:ident: $ty:ty)*) -> $ret:ty;)* }) => {
+        impl<T: $trait + ?Sized> $trait for &mut T {
+            fn name(&self) -> &str {
+                (**self).name()
+            }
+            $(fn $method(&mut self $(, $arg: $ty)*) -> $ret {
+                (**self).$method($($arg),*)
+            })*
+        }
+        impl<T: $trait + ?Sized> $trait for Box<T> {
+            fn name(&self) -> &str {
+                (**self).name()
+            }
+            $(fn $method(&mut self $(, $arg: $ty)*) -> $ret {
+                (**self).$method($($arg),*)
+            })*
+        }
+    };
+}
+
+forward!(InitialSolution {
+    fn initial(&mut self, problem: &Problem, rng: &mut SolverRng) -> Result<Solution, StrategyError>;
+});
+forward!(SubGraphBuilder {
+    fn build(&mut self, problem: &Problem, state: &WorkingSolution, rng: &mut SolverRng) -> Vec<SubGraph>;
+});
+forward!(Scorer {
+    fn score(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        context: ScoreContext,
+        rng: &mut SolverRng
+    ) -> Vec<f64>;
+});
+forward!(Selector {
+    fn select(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng
+    ) -> Selection;
+});
+forward!(Recreate {
+    fn recreate(
+        &mut self,
+        batch: &[SubProblem],
+        deadline: Option<Instant>,
+        rng: &mut SolverRng
+    ) -> Result<Vec<Solution>, StrategyError>;
+});
+forward!(Acceptance {
+    fn accept(&mut self, context: AcceptContext, rng: &mut SolverRng) -> bool;
+    fn restarted(&mut self) -> ();
+});

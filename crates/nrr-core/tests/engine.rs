@@ -4,8 +4,6 @@ use nalgebra::Point2;
 use nrr_core::select::{Disjoint, Multi};
 use nrr_core::*;
 use rand::{Rng, SeedableRng};
-use std::cell::RefCell;
-use std::rc::Rc;
 
 fn random_instance(n: usize, seed: u64) -> Instance {
     let mut rng = SolverRng::seed_from_u64(seed);
@@ -191,26 +189,65 @@ fn best_is_kept_apart_from_a_worsening_current() {
 }
 
 #[test]
-fn observers_see_every_iteration() {
-    struct Count(Rc<RefCell<(u64, u64)>>);
+fn observers_see_every_iteration_and_a_borrowed_one_is_read_afterwards() {
+    #[derive(Default)]
+    struct Count {
+        iterations: u64,
+        new_bests: u64,
+    }
     impl Observer for Count {
         fn observe(&mut self, e: &Event) {
             match e {
-                Event::Iteration { .. } => self.0.borrow_mut().0 += 1,
-                Event::NewBest { .. } => self.0.borrow_mut().1 += 1,
+                Event::Iteration { .. } => self.iterations += 1,
+                Event::NewBest { .. } => self.new_bests += 1,
                 _ => {}
             }
         }
     }
-    let counts = Rc::new(RefCell::new((0, 0)));
+    let mut count = Count::default();
     let problem = Problem::new(random_instance(40, 5));
     let result = engine(&problem, Box::new(Disjoint::default()))
         .with_stop(Stop::Iterations(20))
-        .add_observer(Box::new(Count(counts.clone())))
+        .add_observer(&mut count) // lent, not given: read below
         .run()
         .unwrap();
-    assert_eq!(counts.borrow().0, 20);
-    assert_eq!(counts.borrow().1, result.stats.improvements);
+    assert_eq!(count.iterations, 20);
+    assert_eq!(count.new_bests, result.stats.improvements);
+}
+
+#[test]
+fn a_borrowed_strategy_keeps_its_state_for_the_caller() {
+    /// Greedy acceptance that counts its decisions.
+    #[derive(Default)]
+    struct Counting {
+        decisions: u64,
+        restarts: u64,
+    }
+    impl Acceptance for Counting {
+        fn name(&self) -> &str {
+            "counting"
+        }
+        fn accept(&mut self, c: AcceptContext, _: &mut SolverRng) -> bool {
+            self.decisions += 1;
+            c.candidate <= c.current
+        }
+        fn restarted(&mut self) {
+            self.restarts += 1;
+        }
+    }
+    let mut counting = Counting::default();
+    let problem = Problem::new(random_instance(40, 5));
+    let result = engine(&problem, Box::new(Disjoint::default()))
+        .with_acceptance(&mut counting)
+        .with_restart(Some(Restart {
+            after: 3,
+            from: RestartFrom::Best,
+        }))
+        .with_stop(Stop::Iterations(30))
+        .run()
+        .unwrap();
+    assert_eq!(counting.decisions, result.stats.iterations);
+    assert_eq!(counting.restarts, result.stats.restarts);
 }
 
 #[test]
@@ -289,4 +326,27 @@ fn broken_strategies_are_reported_not_trusted() {
         .run()
         .unwrap_err();
     assert!(matches!(err, EngineError::Unbounded));
+}
+
+#[test]
+fn engines_run_on_other_threads() {
+    // The strategy traits require `Send`: one engine per seed, each on a thread of its own.
+    let problem = Problem::new(random_instance(40, 5));
+    let costs: Vec<f64> = std::thread::scope(|scope| {
+        let runs: Vec<_> = [1, 2]
+            .map(|seed| {
+                let engine = engine(&problem, Box::new(Disjoint::default()))
+                    .with_stop(Stop::Iterations(10))
+                    .with_seed(seed);
+                scope.spawn(move || engine.run().unwrap().cost)
+            })
+            .into();
+        runs.into_iter().map(|h| h.join().unwrap()).collect()
+    });
+    let alone = engine(&problem, Box::new(Disjoint::default()))
+        .with_stop(Stop::Iterations(10))
+        .with_seed(2)
+        .run()
+        .unwrap();
+    assert_eq!(costs[1], alone.cost);
 }

@@ -6,6 +6,7 @@ use std::path::PathBuf;
 ///
 /// Parse errors name the file, the 1-based line and the field so that a user can fix the input.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum DataError {
     /// The file could not be read or written.
     #[error("{}: {source}", path.display())]

@@ -60,10 +60,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         let mut scorer = PotentialScorer::default();
         let t = Instant::now();
         for iteration in 0..10 {
-            let context = ScoreContext {
-                iteration,
-                progress: 0.0,
-            };
+            let context = ScoreContext::new(iteration, 0.0);
             scorer.score(&problem, &state, &sgs, context, &mut rng);
         }
         println!(

@@ -32,7 +32,7 @@ fn geometric(start: f64, end: f64, progress: f64) -> f64 {
 ///
 /// let mut sa = SimulatedAnnealing::default();
 /// let mut rng = SolverRng::seed_from_u64(1);
-/// let better = AcceptContext { candidate: 99.0, current: 100.0, best: 100.0, progress: 0.5, num_customers: 10 };
+/// let better = AcceptContext::new(99.0, 100.0, 100.0, 0.5, 10);
 /// assert!(sa.accept(better, &mut rng));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -52,12 +52,16 @@ impl Default for SimulatedAnnealing {
 
 impl SimulatedAnnealing {
     /// Start temperature as a fraction of the cost per customer.
+    ///
+    /// Negative values (and NaN) count as 0.
     pub fn with_initial(mut self, fraction: f64) -> Self {
         self.initial = fraction.max(0.0);
         self
     }
 
     /// End temperature as a fraction of the cost per customer.
+    ///
+    /// Negative values (and NaN) count as 0.
     pub fn with_final(mut self, fraction: f64) -> Self {
         self.final_ = fraction.max(0.0);
         self
@@ -86,9 +90,9 @@ impl Acceptance for SimulatedAnnealing {
 
 /// Accepts a candidate only if it is not worse than the current solution.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Greedy;
+pub struct HillClimbing;
 
-impl Acceptance for Greedy {
+impl Acceptance for HillClimbing {
     fn name(&self) -> &str {
         "greedy"
     }
@@ -113,6 +117,8 @@ impl Default for ThresholdAccepting {
 
 impl ThresholdAccepting {
     /// Start threshold as a fraction of the cost per customer.
+    ///
+    /// Negative values (and NaN) count as 0.
     pub fn with_initial(mut self, fraction: f64) -> Self {
         self.initial = fraction.max(0.0);
         self
@@ -136,13 +142,7 @@ mod tests {
     use rand::SeedableRng;
 
     fn ctx(candidate: f64, progress: f64) -> AcceptContext {
-        AcceptContext {
-            candidate,
-            current: 1000.0,
-            best: 1000.0,
-            progress,
-            num_customers: 100,
-        }
+        AcceptContext::new(candidate, 1000.0, 1000.0, progress, 100)
     }
 
     #[test]
@@ -172,8 +172,8 @@ mod tests {
     #[test]
     fn greedy_and_threshold() {
         let mut rng = SolverRng::seed_from_u64(0);
-        assert!(Greedy.accept(ctx(1000.0, 0.0), &mut rng));
-        assert!(!Greedy.accept(ctx(1000.5, 0.0), &mut rng));
+        assert!(HillClimbing.accept(ctx(1000.0, 0.0), &mut rng));
+        assert!(!HillClimbing.accept(ctx(1000.5, 0.0), &mut rng));
         let mut ta = ThresholdAccepting::default().with_initial(0.1); // 1.0 at the start
         assert!(ta.accept(ctx(1000.9, 0.0), &mut rng));
         assert!(!ta.accept(ctx(1000.9, 0.5), &mut rng));

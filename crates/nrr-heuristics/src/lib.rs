@@ -17,3 +17,8 @@ pub use savings::Savings;
 pub use scoring::{PotentialScorer, RandomScorer, SgSignals};
 pub use subgraphs::{AddNn, AddNnRule, SweepSubGraphs, TourKnn};
 pub use sweep::{Sweep, SweepDirection};
+
+/// `x` clamped into `[lo, hi]`, NaN counting as `lo` (the setters' documented rule).
+pub(crate) fn clamp_nan_low(x: f64, lo: f64, hi: f64) -> f64 {
+    if x.is_nan() { lo } else { x.clamp(lo, hi) }
+}

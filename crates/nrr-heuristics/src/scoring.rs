@@ -149,6 +149,8 @@ impl PotentialScorer {
     }
 
     /// Half-life of the staleness count, in iterations (default 20).
+    ///
+    /// Values below 1e-9 (and NaN) count as 1e-9.
     pub fn with_half_life(mut self, iterations: f64) -> Self {
         self.half_life = iterations.max(1e-9);
         self
@@ -354,10 +356,7 @@ mod tests {
     }
 
     fn ctx(iteration: u64) -> ScoreContext {
-        ScoreContext {
-            iteration,
-            progress: 0.0,
-        }
+        ScoreContext::new(iteration, 0.0)
     }
 
     #[test]

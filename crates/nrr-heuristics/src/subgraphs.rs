@@ -65,14 +65,18 @@ impl Default for SweepSubGraphs {
 
 impl SweepSubGraphs {
     /// Target SG size in customers (default 100).
+    ///
+    /// A target of 0 is raised to 1.
     pub fn with_target(mut self, target: usize) -> Self {
         self.target = target.max(1);
         self
     }
 
     /// Relative size tolerance around the target (default 0.15).
+    ///
+    /// Clamped into [0, 1] (NaN counts as 0).
     pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance.clamp(0.0, 1.0);
+        self.tolerance = crate::clamp_nan_low(tolerance, 0.0, 1.0);
         self
     }
 
@@ -85,6 +89,8 @@ impl SweepSubGraphs {
     /// Fewest tours an SG is closed with (default 2, at least 1), whatever its size: on
     /// instances with long tours the size target alone would pair two tours, leaving the
     /// sub-solver almost nothing to exchange; a larger minimum sizes SGs in tours there.
+    ///
+    /// 0 is raised to 1.
     pub fn with_min_tours(mut self, tours: usize) -> Self {
         self.min_tours = tours.max(1);
         self
@@ -94,6 +100,8 @@ impl SweepSubGraphs {
     /// at least 2 tours is closed before a tour that would take it past this size, whatever
     /// [`Self::with_min_tours`] asks. Sub-solvers keep an `SG²` distance matrix, so this bounds
     /// their memory on instances with very long tours.
+    ///
+    /// 0 is raised to 1.
     pub fn with_max_customers(mut self, customers: usize) -> Self {
         self.max_customers = customers.max(1);
         self
@@ -103,12 +111,16 @@ impl SweepSubGraphs {
     /// size target (default 1: no limit). At `1/8`, an instance keeps about 8 SGs or more: on
     /// X instances of 500–1,000 customers the tour minimum then never applies and their SGs
     /// stay at the size target, while 30,000 customers allow SGs of up to 3,750.
+    ///
+    /// Clamped into [0, 1] (NaN counts as 0).
     pub fn with_max_share(mut self, share: f64) -> Self {
-        self.max_share = share.clamp(0.0, 1.0);
+        self.max_share = crate::clamp_nan_low(share, 0.0, 1.0);
         self
     }
 
     /// Number of start tours in non-disjoint mode (default 8; each swept both ways).
+    ///
+    /// 0 is raised to 1.
     pub fn with_starts(mut self, starts: usize) -> Self {
         self.starts = starts.max(1);
         self
@@ -362,6 +374,8 @@ impl Default for AddNn {
 
 impl AddNn {
     /// Target SG size in customers (default 100).
+    ///
+    /// A target of 0 is raised to 1.
     pub fn with_target(mut self, target: usize) -> Self {
         self.target = target.max(1);
         self

@@ -144,10 +144,7 @@ fn scorers_give_one_score_per_sg() {
         vec![Box::new(RandomScorer), Box::new(PotentialScorer::default())];
     for mut s in scorers {
         for iteration in 0..3 {
-            let context = ScoreContext {
-                iteration,
-                progress: 0.0,
-            };
+            let context = ScoreContext::new(iteration, 0.0);
             let scores = s.score(&problem, &state, &sgs, context, &mut rng);
             assert_eq!(scores.len(), sgs.len(), "{}", s.name());
             assert!(scores.iter().all(|x| x.is_finite()));

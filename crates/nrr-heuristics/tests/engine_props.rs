@@ -4,7 +4,7 @@
 use nalgebra::Point2;
 use nrr_core::select::{Disjoint, Greedy, Multi, Sampling};
 use nrr_core::*;
-use nrr_heuristics::accept::{Greedy as GreedyAccept, SimulatedAnnealing, ThresholdAccepting};
+use nrr_heuristics::accept::{HillClimbing, SimulatedAnnealing, ThresholdAccepting};
 use nrr_heuristics::*;
 use proptest::prelude::*;
 
@@ -65,7 +65,7 @@ fn recreate(i: u8) -> Box<dyn Recreate> {
 fn acceptance(i: u8) -> Box<dyn Acceptance> {
     match i % 3 {
         0 => Box::new(SimulatedAnnealing::default().with_initial(1.0)),
-        1 => Box::new(GreedyAccept),
+        1 => Box::new(HillClimbing),
         _ => Box::new(ThresholdAccepting::default().with_initial(1.0)),
     }
 }

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// Everything that can go wrong when loading or running a neural model.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum NeuralError {
     /// A model file (graph or metadata) does not exist.
     #[error("model file {path} not found (expected {what}; export one with training/export.py)")]

@@ -38,4 +38,4 @@ pub use model::{
 };
 pub use nsf::{NsfModel, NsfScorer, ScorerKind};
 pub use recreate::{PomoRecreate, augment8, to_frame, tour_to_solution};
-pub use rollout::{Decoding, FrameInstance, RolloutStats, Tour};
+pub use rollout::{Decoding, FrameInstance, RolloutStats, RolloutTour};

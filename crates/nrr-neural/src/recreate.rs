@@ -2,7 +2,7 @@
 
 use crate::error::{NeuralError, Result};
 use crate::model::PomoModel;
-use crate::rollout::{Decoding, FrameInstance, Job, RolloutStats, Tour, run_jobs};
+use crate::rollout::{Decoding, FrameInstance, Job, RolloutStats, RolloutTour, run_jobs};
 use nrr_core::{DEPOT, Instance, NodeId, Recreate, Solution, SolverRng, StrategyError, SubProblem};
 use nrr_heuristics::recreate::LocalSearchPolish;
 use rand::seq::index;
@@ -80,7 +80,7 @@ pub fn tour_to_solution(tour: &[u32]) -> Solution {
 
 /// Keeps the `k` cheapest rollouts of `ranked`, cheapest first, dropping rollouts that repeat
 /// an already kept cost (in practice the same tours from another start or symmetry).
-fn cheapest_distinct(ranked: &mut Vec<(f64, &Tour)>, k: usize) {
+fn cheapest_distinct(ranked: &mut Vec<(f64, &RolloutTour)>, k: usize) {
     ranked.sort_by(|a, b| a.0.total_cmp(&b.0));
     ranked.dedup_by(|b, a| b.0 == a.0);
     ranked.truncate(k);
@@ -155,6 +155,8 @@ impl PomoRecreate {
 
     /// Sampled decoding: `n` rollouts per sub-problem (and per augmented copy), their start
     /// customers cycling through the starts.
+    ///
+    /// `n = 0` is raised to 1.
     pub fn sampling(mut self, n: usize) -> Self {
         self.decoding = Decoding::Sampling;
         self.samples = n.max(1);
@@ -163,6 +165,8 @@ impl PomoRecreate {
 
     /// Uses `k` start customers per sub-problem (drawn from the rng without replacement) instead
     /// of all of them; `k` at least the number of customers means all.
+    ///
+    /// `k = 0` is raised to 1.
     pub fn with_starts(mut self, k: usize) -> Self {
         self.starts = Some(k.max(1));
         self
@@ -184,6 +188,8 @@ impl PomoRecreate {
 
     /// Maximum rollouts per decoder call (bounds memory; default
     /// [`PomoRecreate::DEFAULT_BATCH_ROLLOUTS`]); a single sub-problem copy always fits.
+    ///
+    /// `n = 0` is raised to 1.
     pub fn with_batch_rollouts(mut self, n: usize) -> Self {
         self.batch_rollouts = n.max(1);
         self
@@ -271,7 +277,7 @@ impl PomoRecreate {
         )?;
 
         let keep = self.polish.max(1);
-        let mut ranked: Vec<Vec<(f64, &Tour)>> = vec![Vec::new(); batch.len()];
+        let mut ranked: Vec<Vec<(f64, &RolloutTour)>> = vec![Vec::new(); batch.len()];
         for (&i, job_tours) in owner.iter().zip(&tours) {
             let Some(job_tours) = job_tours else { continue };
             let inst = batch[i].instance();

@@ -70,7 +70,7 @@ pub enum Decoding {
 }
 
 /// A rollout's node sequence: `0, start, …, 0` with `0` for every depot visit.
-pub type Tour = Vec<u32>;
+pub type RolloutTour = Vec<u32>;
 
 /// One row of a decoder batch: an instance and the start customer of each of its rollouts.
 pub(crate) struct Job<'a> {
@@ -91,10 +91,10 @@ pub(crate) fn run_jobs(
     deadline: Option<Instant>,
     rng: &mut SolverRng,
     stats: &mut RolloutStats,
-) -> Result<Vec<Option<Vec<Tour>>>> {
+) -> Result<Vec<Option<Vec<RolloutTour>>>> {
     let mut order: Vec<usize> = (0..jobs.len()).collect();
     order.sort_by_key(|&j| (jobs[j].instance.num_customers(), jobs[j].starts.len(), j));
-    let mut results: Vec<Option<Vec<Tour>>> = (0..jobs.len()).map(|_| None).collect();
+    let mut results: Vec<Option<Vec<RolloutTour>>> = (0..jobs.len()).map(|_| None).collect();
     let mut at = 0;
     while at < order.len() {
         let mut end = at + 1;
@@ -138,7 +138,7 @@ struct Batch {
     /// Unvisited customers per rollout (0 = finished; dummy rollouts start finished).
     left: Vec<usize>,
     visited: Vec<bool>,
-    tours: Vec<Tour>,
+    tours: Vec<RolloutTour>,
 }
 
 impl Batch {
@@ -276,7 +276,7 @@ fn run_batch(
     deadline: Option<Instant>,
     rng: &mut SolverRng,
     stats: &mut RolloutStats,
-) -> Result<Option<Vec<Vec<Tour>>>> {
+) -> Result<Option<Vec<Vec<RolloutTour>>>> {
     let started = Instant::now();
     let inference_before = stats.encoder_time + stats.decoder_time;
     let nodes = jobs
@@ -367,7 +367,7 @@ fn run_batch(
     Ok(Some(
         jobs.iter()
             .map(|job| {
-                let row: Vec<Tour> = tours.by_ref().take(p).collect();
+                let row: Vec<RolloutTour> = tours.by_ref().take(p).collect();
                 row.into_iter().take(job.starts.len()).collect()
             })
             .collect(),
@@ -378,7 +378,7 @@ impl PomoModel {
     /// Greedy rollouts from every start customer (`tours[k]` starts at customer `k + 1`) on an
     /// instance already in the model's frame, exactly as `training/nrr_train/onnx_rollout.py`
     /// does them (used by the parity test against PyTorch).
-    pub fn greedy_tours(&mut self, instance: &FrameInstance) -> Result<Vec<Tour>> {
+    pub fn greedy_tours(&mut self, instance: &FrameInstance) -> Result<Vec<RolloutTour>> {
         let n = instance.num_customers() as u32;
         let job = Job {
             instance,

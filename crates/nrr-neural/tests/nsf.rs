@@ -40,10 +40,7 @@ fn cached_embeddings_give_the_same_scores_and_run_the_encoder_once() {
     let mut uncached = NsfScorer::new(load()).with_cache(false);
     let mut rng = SolverRng::seed_from_u64(0);
     for iteration in 0..4 {
-        let ctx = ScoreContext {
-            iteration,
-            progress: iteration as f64 / 4.0,
-        };
+        let ctx = ScoreContext::new(iteration, iteration as f64 / 4.0);
         let a = cached.score(&problem, &state, &sgs, ctx, &mut rng);
         let b = uncached.score(&problem, &state, &sgs, ctx, &mut rng);
         assert_eq!(a, b);
@@ -55,16 +52,7 @@ fn cached_embeddings_give_the_same_scores_and_run_the_encoder_once() {
     assert_eq!(cached.stats().fallbacks, 0);
     assert!(cached.first_error().is_none());
     // Scores depend on the SGs: not all equal.
-    let s = cached.score(
-        &problem,
-        &state,
-        &sgs,
-        ScoreContext {
-            iteration: 5,
-            progress: 0.5,
-        },
-        &mut rng,
-    );
+    let s = cached.score(&problem, &state, &sgs, ScoreContext::new(5, 0.5), &mut rng);
     assert!(s.iter().any(|&x| (x - s[0]).abs() > 1e-6), "{s:?}");
     // Another instance is encoded anew.
     let other = Problem::new(
@@ -72,10 +60,7 @@ fn cached_embeddings_give_the_same_scores_and_run_the_encoder_once() {
             .unwrap(),
     );
     let (state2, sgs2) = sgs_of(&other, 2);
-    let ctx = ScoreContext {
-        iteration: 0,
-        progress: 0.0,
-    };
+    let ctx = ScoreContext::new(0, 0.0);
     let a = cached.score(&other, &state2, &sgs2, ctx, &mut rng);
     assert_eq!(a.len(), sgs2.len());
     assert_eq!(cached.stats().encodes, 2);
@@ -95,10 +80,7 @@ fn an_instance_without_coordinates_falls_back_to_the_potential_scorer() {
     ];
     let mut scorer = NsfScorer::new(NsfModel::load(common::nsf_prefix(), &Backend::Tract).unwrap());
     let mut rng = SolverRng::seed_from_u64(0);
-    let ctx = ScoreContext {
-        iteration: 0,
-        progress: 0.0,
-    };
+    let ctx = ScoreContext::new(0, 0.0);
     let s = scorer.score(&problem, &state, &sgs, ctx, &mut rng);
     assert_eq!(s.len(), 2);
     assert_eq!(scorer.stats().fallbacks, 1);

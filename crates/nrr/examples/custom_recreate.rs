@@ -121,7 +121,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Ok(Preset::Rr
             .config()
             .engine(&problem, &Resources::default())?
-            .with_recreate(Box::new(NearestNeighbour { tries: 8 })) // ← yours
+            .with_recreate(NearestNeighbour { tries: 8 }) // ← yours
             .with_stop(Stop::Iterations(300))
             .with_seed(seed)
             .run()?)

@@ -50,7 +50,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let result = Preset::NrrHeuristic
         .config()
         .engine(&problem, &Resources::default())?
-        .with_selector(Box::new(FarthestFromDepot)) // ← yours; the rest is the preset
+        .with_selector(FarthestFromDepot) // ← yours; the rest is the preset
         .with_stop(Stop::Iterations(50))
         .with_seed(7)
         .run()?;

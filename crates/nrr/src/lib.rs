@@ -46,25 +46,38 @@ pub use nrr_neural as neural;
 
 /// The names most programs use: `use nrr::prelude::*;`.
 ///
-/// Names that two crates share are left out so that the glob import is never ambiguous:
-/// `Greedy` (a selector in [`core::select`] and an acceptance rule in
-/// [`heuristics::accept`]) and `Tour` (a tour of a solution in [`core`] and a POMO rollout in
-/// `neural`); reach them through their modules.
+/// Public names are unique across the crates, so the glob import is never ambiguous: the
+/// selector [`Greedy`](prelude::Greedy) and the acceptance rule
+/// [`HillClimbing`](prelude::HillClimbing), a solution's [`Tour`](prelude::Tour) and a POMO
+/// rollout's `neural::RolloutTour`.
 pub mod prelude {
     pub use nrr_config::{ConfigError, Preset, Resources, SolverConfig};
-    pub use nrr_core::select::{Disjoint, Multi, Sampling};
+    pub use nrr_core::select::{Disjoint, Greedy, Multi, Sampling};
     pub use nrr_core::{
         AcceptContext, Acceptance, DEPOT, Engine, EngineError, Event, InitialSolution, Instance,
         Keep, Metric, NodeId, Observer, Problem, Recreate, Route, RunResult, ScoreContext, Scorer,
         Selection, Selector, Solution, SolverRng, Stop, StrategyError, SubGraph, SubGraphBuilder,
-        SubProblem, TourId, WorkingSolution,
+        SubProblem, Tour, TourId, WorkingSolution, construct,
     };
     pub use nrr_data::{read_sol, read_vrp, write_sol};
-    pub use nrr_heuristics::accept::{SimulatedAnnealing, ThresholdAccepting};
+    pub use nrr_heuristics::accept::{HillClimbing, SimulatedAnnealing, ThresholdAccepting};
     pub use nrr_heuristics::{
         BestInsertion, Improved, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep,
         SweepSubGraphs, TourKnn,
     };
     #[cfg(feature = "neural")]
     pub use nrr_neural::{Backend, NsfScorer, PomoModel, PomoRecreate};
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::prelude::*;
+
+    #[test]
+    fn the_prelude_names_resolve_without_ambiguity() {
+        let _selector: &dyn Selector = &Greedy;
+        let _acceptance: &dyn Acceptance = &HillClimbing;
+        let _tour: Option<Tour> = None;
+        let _preset: SolverConfig = Preset::Rr.config();
+    }
 }

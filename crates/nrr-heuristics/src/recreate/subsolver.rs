@@ -107,39 +107,51 @@ impl SisrRecreate {
     }
 
     /// Average number of customers removed per iteration, `c̄` (default 10).
+    ///
+    /// Values below 1 (and NaN) count as 1.
     pub fn with_avg_removed(mut self, customers: f64) -> Self {
         self.avg_removed = customers.max(1.0);
         self
     }
 
     /// Longest string removed from one tour, `L_max` (default 10).
+    ///
+    /// Values below 1 (and NaN) count as 1.
     pub fn with_max_string_len(mut self, customers: f64) -> Self {
         self.max_string_len = customers.max(1.0);
         self
     }
 
     /// Probability of the split-string removal instead of the plain string (default 0.5).
+    ///
+    /// Clamped into [0, 1] (NaN counts as 0).
     pub fn with_split_rate(mut self, rate: f64) -> Self {
-        self.split_rate = rate.clamp(0.0, 1.0);
+        self.split_rate = crate::clamp_nan_low(rate, 0.0, 1.0);
         self
     }
 
     /// Split depth `β` (default 0.01): a split string keeps `m` customers in its middle, `m`
     /// starting at 1 and growing by one with probability `1 − β` each time, up to `|t| − l`.
+    ///
+    /// Clamped into [0, 1] (NaN counts as 0).
     pub fn with_split_depth(mut self, beta: f64) -> Self {
-        self.split_depth = beta.clamp(0.0, 1.0);
+        self.split_depth = crate::clamp_nan_low(beta, 0.0, 1.0);
         self
     }
 
     /// Probability of skipping each insertion position (default 0.01).
+    ///
+    /// Clamped into [0, 0.999] (NaN counts as 0).
     pub fn with_blink_rate(mut self, rate: f64) -> Self {
-        self.blink_rate = rate.clamp(0.0, 0.999);
+        self.blink_rate = crate::clamp_nan_low(rate, 0.0, 0.999);
         self
     }
 
     /// Annealing temperatures at the first and last iteration, as multiples of the start
     /// solution's mean edge length (defaults 1.0 and 0.03, tuned on 100-customer SGs). A start
     /// of zero gives a pure descent; an end of zero cools to a thousandth of the start.
+    ///
+    /// Negative values (and NaN) count as 0.
     pub fn with_temperatures(mut self, start: f64, end: f64) -> Self {
         self.start_temperature = start.max(0.0);
         self.end_temperature = end.max(0.0);
@@ -160,6 +172,8 @@ impl SisrRecreate {
     }
 
     /// Nearest neighbours per customer scanned by the local search (default 20).
+    ///
+    /// 0 is raised to 1.
     pub fn with_neighbours(mut self, k: usize) -> Self {
         self.neighbours = k.max(1);
         self

@@ -297,10 +297,7 @@ mod tests {
         assert_eq!(mask, vec![1.0, 0.0, 1.0, 1.0]);
         let problem = Problem::new(inst);
         let graph = NodeGraph::new(problem.instance(), 2).unwrap();
-        let ctx = ScoreContext {
-            iteration: 0,
-            progress: 0.5,
-        };
+        let ctx = ScoreContext::new(0, 0.5);
         let f = sg_features(
             &problem,
             &state,
