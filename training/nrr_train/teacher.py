@@ -11,7 +11,7 @@ the teacher's choices (the forced first customer excluded).
 
 ``consistent_sl_loss`` leaves the route order to the model instead; ``self_labels`` and
 ``per_start_self_loss`` take the labels from the model's own ×8 rollouts (self-imitation).
-Measured in training/README.md ("Session 6"): all of them lower the RL model's validation.
+Measured in docs/experiments/2026-12-15-training-session-6.md: all of them lower the RL model's validation.
 """
 
 from __future__ import annotations
@@ -251,7 +251,7 @@ def per_start_self_loss(model: PomoCVRP, inst: dict, rng: np.random.Generator) -
     customer, the label is the cheapest of the model's 8 greedy rollouts from that start (one
     per symmetry of the unit square), taught -- in one random symmetry per instance -- as the
     exact node sequence the model produced. Imitating one best solution per instance instead
-    (``self_labels``) pulls all starts to the same solution; measured in training/README.md."""
+    (``self_labels``) pulls all starts to the same solution; measured in docs/experiments/2026-12-15-training-session-6.md."""
     depot, cust, dem_norm, dem, cap = to_torch(inst)
     cost, tours = greedy_x8(model, depot, cust, dem_norm, dem, cap)
     b, (p, t) = depot.shape[0], tours.shape[1:]

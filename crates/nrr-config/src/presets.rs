@@ -28,7 +28,7 @@ pub enum Preset {
     /// than the 16 it takes (here: large instances with short tours). At 60 s, 1 thread,
     /// seeds 1–3 (mean gap), Brussels1: random 1.55 %, learned NSF 1.71 %, potential 1.82 %;
     /// Flanders1: 1.48 / 1.63 / 1.69 %; Antwerp1 and Ghent1 equal within the seed spread
-    /// (`docs/benchmarks.md`, "Learned SG scorer"). Scorers that rank by expected gain keep
+    /// (`docs/experiments/2026-12-16-nsf-scorer.md`). Scorers that rank by expected gain keep
     /// returning to the same regions; a uniform choice spreads the work.
     NrrHeuristic,
     /// The paper's NRR: savings init, disjoint sweep SGs of the paper's 100 customers,
@@ -53,7 +53,7 @@ pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
 /// tours, between which the sub-solver can exchange little: 6.80 % gap in 60 s (2 threads).
 /// At least 4 / 6 / 10 / 16 / 24 tours: 5.62 / 5.01 / 4.07 / 3.49 / 3.75 %; Brussels2 (~88
 /// per tour) 8.16 % with 2, 3.71 / 2.99 / 3.27 % with 10 / 16 / 24; Leuven2 (~87 per tour)
-/// 2.73 / 2.50 % with 10 / 16 (`docs/benchmarks.md`). Limited by
+/// 2.73 / 2.50 % with 10 / 16 (`docs/experiments/2026-12-15-belgium-filo2-times.md`). Limited by
 /// [`NRR_HEURISTIC_SG_MAX_SHARE`] and [`NRR_HEURISTIC_SG_MAX_CUSTOMERS`].
 pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 16;
 
