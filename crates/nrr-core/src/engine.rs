@@ -259,6 +259,35 @@ impl<'a> Engine<'a> {
         self
     }
 
+    /// Checks that the engine can run: every required strategy is set and the stop rule is
+    /// bounded. [`Engine::run`] does the same before any work; call this to fail early where
+    /// the engine is assembled far from where it runs (e.g. before loading data).
+    pub fn check(&self) -> Result<(), EngineError> {
+        if !self.stop.is_bounded() {
+            return Err(EngineError::Unbounded);
+        }
+        let needs_init = self.initial_solution.is_none()
+            || matches!(
+                self.restart,
+                Some(Restart {
+                    from: RestartFrom::Fresh,
+                    ..
+                })
+            );
+        let missing = [
+            ("init", needs_init && self.init.is_none()),
+            ("subgraphs", self.subgraphs.is_none()),
+            ("scorer", self.scorer.is_none()),
+            ("selector", self.selector.is_none()),
+            ("recreate", self.recreate.is_none()),
+            ("acceptance", self.acceptance.is_none()),
+        ];
+        match missing.into_iter().find(|(_, absent)| *absent) {
+            Some((stage, _)) => Err(EngineError::Missing(stage)),
+            None => Ok(()),
+        }
+    }
+
     /// Runs the loop until the stop rule is met and returns the best solution found.
     pub fn run(self) -> Result<RunResult, EngineError> {
         Run::new(self)?.execute()
@@ -303,30 +332,16 @@ fn improves(new: f64, old: f64) -> bool {
 
 impl<'a> Run<'a> {
     fn new(engine: Engine<'a>) -> Result<Self, EngineError> {
-        if !engine.stop.is_bounded() {
-            return Err(EngineError::Unbounded);
-        }
-        let needs_init = engine.initial_solution.is_none()
-            || matches!(
-                engine.restart,
-                Some(Restart {
-                    from: RestartFrom::Fresh,
-                    ..
-                })
-            );
-        if needs_init && engine.init.is_none() {
-            return Err(EngineError::Missing("init"));
-        }
+        engine.check()?;
+        let checked = "checked by Engine::check";
         Ok(Self {
             problem: engine.problem,
             init: engine.init,
-            subgraphs: engine.subgraphs.ok_or(EngineError::Missing("subgraphs"))?,
-            scorer: engine.scorer.ok_or(EngineError::Missing("scorer"))?,
-            selector: engine.selector.ok_or(EngineError::Missing("selector"))?,
-            recreate: engine.recreate.ok_or(EngineError::Missing("recreate"))?,
-            acceptance: engine
-                .acceptance
-                .ok_or(EngineError::Missing("acceptance"))?,
+            subgraphs: engine.subgraphs.expect(checked),
+            scorer: engine.scorer.expect(checked),
+            selector: engine.selector.expect(checked),
+            recreate: engine.recreate.expect(checked),
+            acceptance: engine.acceptance.expect(checked),
             observers: engine.observers,
             initial_solution: engine.initial_solution,
             stop: engine.stop,

@@ -321,6 +321,20 @@ fn broken_strategies_are_reported_not_trusted() {
     );
     let err = Engine::new(&problem).run().unwrap_err();
     assert!(matches!(err, EngineError::Missing("init")), "{err}");
+    // `check` reports the same before anything runs, naming the first missing strategy.
+    assert!(
+        engine(&problem, Box::new(Disjoint::default()))
+            .check()
+            .is_ok()
+    );
+    let err = Engine::new(&problem).check().unwrap_err();
+    assert!(matches!(err, EngineError::Missing("init")), "{err}");
+    let err = Engine::new(&problem)
+        .with_init(Singletons)
+        .with_subgraphs(Chunks(6))
+        .check()
+        .unwrap_err();
+    assert!(matches!(err, EngineError::Missing("scorer")), "{err}");
     let err = engine(&problem, Box::new(Disjoint::default()))
         .with_stop(Stop::TargetCost(0.0))
         .run()
