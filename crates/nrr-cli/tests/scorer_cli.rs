@@ -48,8 +48,8 @@ fn scorer_flags_that_do_not_apply_are_errors() {
             &["--scorer", "potential", "--nsf-model", "x"],
             "nsf scorer only",
         ),
-        (&["--nsf-model", "x"], "--scorer nsf"),
-        (&["--nsf-exploration", "1"], "--scorer nsf"),
+        (&["--nsf-model", "x"], "nsf scorer only"),
+        (&["--nsf-exploration", "1"], "nsf scorer only"),
         (&["--scorer", "best"], "unknown variant `best`"),
     ];
     for (args, want) in cases {

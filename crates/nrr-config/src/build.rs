@@ -54,13 +54,21 @@ impl<'r> Resources<'r> {
         self
     }
 
+    /// Finds the model `name` and loads it with `load` on the backend.
     #[cfg(feature = "neural")]
-    fn model(&self, what: &'static str, name: &str) -> Result<PathBuf, ConfigError> {
-        (self.find_model)(name).map_err(|message| ConfigError::Model {
+    fn load<T>(
+        &self,
+        what: &'static str,
+        name: &str,
+        load: impl Fn(&std::path::Path, &nrr_neural::Backend) -> nrr_neural::Result<T>,
+    ) -> Result<T, ConfigError> {
+        let fail = |message| ConfigError::Model {
             what,
             name: name.to_string(),
             message,
-        })
+        };
+        let path = (self.find_model)(name).map_err(fail)?;
+        load(&path, &self.backend).map_err(|e| fail(format!("loading {}: {e}", path.display())))
     }
 }
 
@@ -202,13 +210,8 @@ fn build_scorer(
         ScorerConfig::Potential(p) => Box::new(potential(p)),
         #[cfg(feature = "neural")]
         ScorerConfig::Nsf(p) => {
-            let path = resources.model("NSF model", &p.model)?;
-            let model = nrr_neural::NsfModel::load(&path, &resources.backend).map_err(|e| {
-                ConfigError::Model {
-                    what: "NSF model",
-                    name: p.model.clone(),
-                    message: format!("loading {}: {e}", path.display()),
-                }
+            let model = resources.load("NSF model", &p.model, |path, backend| {
+                nrr_neural::NsfModel::load(path, backend)
             })?;
             Box::new(nrr_neural::NsfScorer::new(model).with_exploration(p.exploration))
         }
@@ -264,13 +267,8 @@ fn build_recreate(
         ),
         #[cfg(feature = "neural")]
         RecreateConfig::Pomo(p) => {
-            let path = resources.model("POMO model", &p.model)?;
-            let model = nrr_neural::PomoModel::load(&path, &resources.backend).map_err(|e| {
-                ConfigError::Model {
-                    what: "POMO model",
-                    name: p.model.clone(),
-                    message: format!("loading {}: {e}", path.display()),
-                }
+            let model = resources.load("POMO model", &p.model, |path, backend| {
+                nrr_neural::PomoModel::load(path, backend)
             })?;
             let mut r = nrr_neural::PomoRecreate::new(model)
                 .with_augmentation(p.augment)

@@ -66,12 +66,21 @@ fn nrr_heuristic_improves_on_savings() {
 }
 
 #[test]
-fn the_learned_parts_need_the_neural_feature() {
+fn the_learned_parts_need_the_neural_feature_and_their_model() {
     let problem = problem("X-n101-k25");
-    let result = Preset::Nrr.config().engine(&problem, &Resources::default());
+    let e = Preset::Nrr
+        .config()
+        .engine(&problem, &Resources::default())
+        .err()
+        .expect("no model here")
+        .to_string();
     if cfg!(feature = "neural") {
-        return; // the default finder then looks for ./pomo-n100.json; the CLI tests run it
+        // The default finder takes the name as a path: there is no ./pomo-n100.json here.
+        assert!(
+            e.contains("POMO model pomo-n100") && e.contains("pomo-n100.json"),
+            "{e}"
+        );
+    } else {
+        assert!(e.contains("POMO recreate") && e.contains("neural"), "{e}");
     }
-    let e = result.err().expect("no neural feature").to_string();
-    assert!(e.contains("POMO recreate") && e.contains("neural"), "{e}");
 }

@@ -2,7 +2,6 @@
 //! changed by the shorthand flags and by `--set KEY=VALUE`, in that order.
 
 use anyhow::{Context, bail};
-use nrr_config::sections::{RecreateConfig, ScorerConfig, SubGraphsConfig};
 use nrr_config::{Preset, Resources, SolverConfig};
 use nrr_neural::BackendKind;
 use std::path::{Path, PathBuf};
@@ -65,6 +64,16 @@ pub struct ConfigArgs {
     ort_lib: Option<PathBuf>,
 }
 
+/// A shorthand flag as the `--set` it stands for.
+struct Shorthand {
+    flag: &'static str,
+    /// The key below `search.`, `section.key`.
+    key: &'static str,
+    /// The kinds of the section the key exists for (any when empty).
+    kinds: &'static [&'static str],
+    value: String,
+}
+
 /// The configuration to run and its name (the preset, or `config` for a file).
 pub struct Chosen {
     /// `--method`'s name, or `config`.
@@ -93,90 +102,94 @@ impl ConfigArgs {
         Ok(Chosen { name, config })
     }
 
-    fn apply_shorthands(&self, name: &str, config: &mut SolverConfig) -> anyhow::Result<()> {
-        let search = |config: &SolverConfig, flag: &str| -> anyhow::Result<()> {
-            if config.is_construction() {
-                bail!("{flag} applies to loop methods only, not to {name}, which only constructs");
-            }
-            Ok(())
-        };
-        if let Some(kind) = &self.scorer {
-            search(config, "--scorer")?;
-            config.set("search.scorer.kind", kind)?;
-        }
-        let path = |p: &Path| p.to_string_lossy().into_owned();
-        let nsf = [
+    /// The shorthand flags given, as `--set` keys, in the order they are applied.
+    fn shorthands(&self) -> Vec<Shorthand> {
+        let path = |p: &Path| quoted(&p.to_string_lossy());
+        let all = [
+            ("--scorer", "scorer.kind", &[][..], self.scorer.clone()),
             (
                 "--nsf-model",
-                "model",
-                self.nsf_model.as_deref().map(|p| quoted(&path(p))),
+                "scorer.model",
+                &["nsf"][..],
+                self.nsf_model.as_deref().map(path),
             ),
             (
                 "--nsf-exploration",
-                "exploration",
+                "scorer.exploration",
+                &["nsf"],
                 self.nsf_exploration.map(|w| w.to_string()),
             ),
-        ];
-        for (flag, key, value) in nsf {
-            let Some(value) = value else { continue };
-            search(config, flag)?;
-            let scorer = &config.search.as_ref().expect("checked").scorer;
-            if !matches!(scorer, ScorerConfig::Nsf(_)) {
-                bail!(
-                    "{flag} applies to the nsf scorer only (--scorer nsf), not to {}",
-                    scorer.kind()
-                );
-            }
-            config.set(&format!("search.scorer.{key}"), &value)?;
-        }
-        if let Some(n) = self.sg_target {
-            search(config, "--sg-target")?;
-            let subgraphs = &config.search.as_ref().expect("checked").subgraphs;
-            if matches!(subgraphs, SubGraphsConfig::TourKnn(_)) {
-                bail!(
-                    "--sg-target applies to sweep and add-nn sub-graphs, not to tour-knn ({name})"
-                );
-            }
-            config.set("search.subgraphs.target", &n.to_string())?;
-        }
-        let pomo = [
+            (
+                "--sg-target",
+                "subgraphs.target",
+                &["sweep", "add-nn"],
+                self.sg_target.map(|n| n.to_string()),
+            ),
             (
                 "--model",
-                "model",
-                self.model.as_deref().map(|p| quoted(&path(p))),
+                "recreate.model",
+                &["pomo"],
+                self.model.as_deref().map(path),
             ),
             (
                 "--pomo-starts",
-                "starts",
+                "recreate.starts",
+                &["pomo"],
                 self.pomo_starts.map(|k| k.to_string()),
             ),
             (
                 "--pomo-samples",
-                "samples",
+                "recreate.samples",
+                &["pomo"],
                 self.pomo_samples.map(|n| n.to_string()),
             ),
             (
                 "--pomo-aug",
-                "augment",
+                "recreate.augment",
+                &["pomo"],
                 self.pomo_aug.then(|| "true".to_string()),
             ),
             (
                 "--pomo-polish",
-                "polish",
+                "recreate.polish",
+                &["pomo"],
                 self.pomo_polish.map(|k| k.to_string()),
             ),
         ];
-        for (flag, key, value) in pomo {
-            let Some(value) = value else { continue };
-            search(config, flag)?;
-            let recreate = &config.search.as_ref().expect("checked").recreate;
-            if !matches!(recreate, RecreateConfig::Pomo(_)) {
+        all.into_iter()
+            .filter_map(|(flag, key, kinds, value)| {
+                value.map(|value| Shorthand {
+                    flag,
+                    key,
+                    kinds,
+                    value,
+                })
+            })
+            .collect()
+    }
+
+    fn apply_shorthands(&self, name: &str, config: &mut SolverConfig) -> anyhow::Result<()> {
+        for s in self.shorthands() {
+            let Some(search) = &config.search else {
                 bail!(
-                    "{flag} applies to the POMO recreate (--method nrr) only, not to {}",
-                    recreate.kind()
+                    "{} applies to loop methods only, not to {name}, which only constructs",
+                    s.flag
+                );
+            };
+            let (section, _) = s.key.split_once('.').expect("section.key");
+            let kind = match section {
+                "scorer" => search.scorer.kind(),
+                "subgraphs" => search.subgraphs.kind(),
+                _ => search.recreate.kind(),
+            };
+            if !s.kinds.is_empty() && !s.kinds.contains(&kind) {
+                bail!(
+                    "{} applies to the {} {section} only, not to {kind} ({name})",
+                    s.flag,
+                    s.kinds.join(" and ")
                 );
             }
-            config.set(&format!("search.recreate.{key}"), &value)?;
+            config.set(&format!("search.{}", s.key), &s.value)?;
         }
         Ok(())
     }
