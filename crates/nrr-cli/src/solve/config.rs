@@ -106,7 +106,12 @@ impl ConfigArgs {
     fn shorthands(&self) -> Vec<Shorthand> {
         let path = |p: &Path| quoted(&p.to_string_lossy());
         let all = [
-            ("--scorer", "scorer.kind", &[][..], self.scorer.clone()),
+            (
+                "--scorer",
+                "scorer.kind",
+                &[][..],
+                self.scorer.as_deref().map(quoted),
+            ),
             (
                 "--nsf-model",
                 "scorer.model",
