@@ -261,6 +261,7 @@ fn build_recreate(
                 .with_split_depth(p.split_depth)
                 .with_blink_rate(p.blink_rate)
                 .with_temperatures(p.start_temperature, p.end_temperature)
+                .with_run_cooling(p.run_cooling)
                 .with_savings_start(p.savings_start)
                 .with_local_search(p.local_search)
                 .with_neighbours(p.neighbours),
@@ -352,6 +353,7 @@ mod tests {
             .with_split_depth(sisr.split_depth)
             .with_blink_rate(sisr.blink_rate)
             .with_temperatures(sisr.start_temperature, sisr.end_temperature)
+            .with_run_cooling(sisr.run_cooling)
             .with_savings_start(sisr.savings_start)
             .with_local_search(sisr.local_search)
             .with_neighbours(sisr.neighbours);

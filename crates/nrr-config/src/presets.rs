@@ -22,7 +22,8 @@ pub enum Preset {
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
     /// improved by a granular local search over the whole instance, disjoint sweep SGs
     /// (200 customers; at least 16 tours up to 1/8 of the customers), random scores,
-    /// disjoint selection (16), simulated annealing.
+    /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over the
+    /// run ([`NRR_HEURISTIC_RUN_COOLING`]).
     ///
     /// Random scores measured best: the scorer only matters where an iteration has more SGs
     /// than the 16 it takes (here: large instances with short tours). At 60 s, 1 thread,
@@ -72,6 +73,14 @@ pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
 pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
+
+/// Cooling over the run of `nrr-heuristic`'s sub-solver: a sub-problem cut at progress `p`
+/// anneals at the SISR temperatures times `0.1^p`, so that late sub-solves search near their
+/// warm start instead of re-heating it. X-n502/627/801/936/1001 at 30 s (seed 1, 2 threads),
+/// mean gap with factor 1 / 0.3 / 0.1 / 0.03: 0.64 / 0.48 / 0.41 / 0.52 %; Flanders2 and
+/// Leuven2 at 60 s unchanged within a run's noise (3.73 → 3.80 %, 2.63 → 2.81 %)
+/// (`docs/experiments/2026-12-16-run-cooling.md`).
+pub const NRR_HEURISTIC_RUN_COOLING: f64 = 0.1;
 
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
@@ -137,6 +146,7 @@ impl Preset {
                     SelectorConfig::Disjoint { max: 16 },
                     RecreateConfig::Sisr(SisrParams {
                         iterations: Iterations::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+                        run_cooling: NRR_HEURISTIC_RUN_COOLING,
                         ..SisrParams::default()
                     }),
                 ),

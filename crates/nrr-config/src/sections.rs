@@ -427,6 +427,9 @@ pub struct SisrParams {
     pub start_temperature: f64,
     /// End temperature of the sub-solver's annealing.
     pub end_temperature: f64,
+    /// Cooling over the run, in [0, 1]: a sub-problem cut at progress `p` anneals at both
+    /// temperatures times `run_cooling^p` (1: the same temperatures all run long).
+    pub run_cooling: f64,
     /// Also start from a savings solution of the sub-problem, keeping the better start.
     pub savings_start: bool,
     /// The local search on the starts and on the final solution.
@@ -446,6 +449,7 @@ impl Default for SisrParams {
             blink_rate: 0.01,
             start_temperature: 1.0,
             end_temperature: 0.03,
+            run_cooling: 1.0,
             savings_start: false,
             local_search: true,
             neighbours: 20,

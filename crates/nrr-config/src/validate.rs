@@ -183,6 +183,7 @@ fn validate_recreate(r: &RecreateConfig) -> Result<(), ConfigError> {
             c.range("blink_rate", p.blink_rate, 0.0, 0.999)?;
             c.non_negative("start_temperature", p.start_temperature)?;
             c.non_negative("end_temperature", p.end_temperature)?;
+            c.range("run_cooling", p.run_cooling, 0.0, 1.0)?;
             c.at_least("neighbours", p.neighbours as u64, 1)?;
         }
         RecreateConfig::Pomo(p) => {

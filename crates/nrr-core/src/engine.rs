@@ -569,7 +569,7 @@ impl<'a> Run<'a> {
         let batch: Vec<SubProblem> = selection
             .chosen
             .iter()
-            .map(|&i| SubProblem::new(problem, state, &subgraphs[i]))
+            .map(|&i| SubProblem::new(problem, state, &subgraphs[i]).with_progress(progress))
             .collect();
         let solutions = self
             .recreate

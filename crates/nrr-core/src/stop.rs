@@ -13,7 +13,10 @@ use std::time::Duration;
 /// let stop = Stop::any([Stop::Time(Duration::from_secs(10)), Stop::Iterations(500)]);
 /// assert!(!stop.is_met(Duration::from_secs(1), 10, 100.0));
 /// assert!(stop.is_met(Duration::from_secs(1), 500, 100.0));
-/// assert!((stop.progress(Duration::from_secs(5), 100) - 0.5).abs() < 1e-12);
+/// // With an iteration limit, progress counts iterations (reproducible), not the clock.
+/// assert!((stop.progress(Duration::from_secs(5), 100) - 0.2).abs() < 1e-12);
+/// let clock = Stop::Time(Duration::from_secs(10));
+/// assert!((clock.progress(Duration::from_secs(5), 100) - 0.5).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone)]
 pub enum Stop {
@@ -46,21 +49,42 @@ impl Stop {
         }
     }
 
-    /// Fraction of the budget used, in `[0, 1]`: the largest over the time and iteration
-    /// limits, 0 when there is none.
+    /// Fraction of the budget used, in `[0, 1]`, 0 when there is no limit. With an iteration
+    /// limit it is the share of the iterations done (the largest over several), whatever the
+    /// clock says, so that a run with an iteration budget is reproducible even where a time
+    /// limit stands beside it as a safety net; otherwise the share of the (shortest) time limit.
     pub fn progress(&self, elapsed: Duration, iterations: u64) -> f64 {
-        let p = match self {
-            Stop::Time(limit) if !limit.is_zero() => elapsed.as_secs_f64() / limit.as_secs_f64(),
-            Stop::Time(_) => 1.0,
-            Stop::Iterations(limit) if *limit > 0 => iterations as f64 / *limit as f64,
-            Stop::Iterations(_) => 1.0,
-            Stop::TargetCost(_) | Stop::Interrupt(_) => 0.0,
-            Stop::AnyOf(rules) => rules
-                .iter()
-                .map(|r| r.progress(elapsed, iterations))
-                .fold(0.0, f64::max),
+        let p = match self.iteration_progress(iterations) {
+            Some(p) => p,
+            None => self.time_progress(elapsed).unwrap_or(0.0),
         };
         p.clamp(0.0, 1.0)
+    }
+
+    fn iteration_progress(&self, iterations: u64) -> Option<f64> {
+        match self {
+            Stop::Iterations(limit) if *limit > 0 => Some(iterations as f64 / *limit as f64),
+            Stop::Iterations(_) => Some(1.0),
+            Stop::AnyOf(rules) => rules
+                .iter()
+                .filter_map(|r| r.iteration_progress(iterations))
+                .reduce(f64::max),
+            _ => None,
+        }
+    }
+
+    fn time_progress(&self, elapsed: Duration) -> Option<f64> {
+        match self {
+            Stop::Time(limit) if !limit.is_zero() => {
+                Some(elapsed.as_secs_f64() / limit.as_secs_f64())
+            }
+            Stop::Time(_) => Some(1.0),
+            Stop::AnyOf(rules) => rules
+                .iter()
+                .filter_map(|r| r.time_progress(elapsed))
+                .reduce(f64::max),
+            _ => None,
+        }
     }
 
     /// The shortest wall-time limit among the rules, if any.

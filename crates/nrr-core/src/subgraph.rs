@@ -66,6 +66,7 @@ pub struct SubProblem {
     global_ids: Vec<NodeId>,
     current: Solution,
     current_cost: f64,
+    progress: f64,
 }
 
 impl SubProblem {
@@ -90,7 +91,26 @@ impl SubProblem {
             global_ids,
             current: Solution::new(routes),
             current_cost,
+            progress: 0.0,
         }
+    }
+
+    /// The same sub-problem, marked as cut when `progress` (clamped into [0, 1]) of the run's
+    /// budget was used; the engine marks every sub-problem it hands to the recreate.
+    pub fn with_progress(mut self, progress: f64) -> Self {
+        self.progress = if progress.is_nan() {
+            0.0
+        } else {
+            progress.clamp(0.0, 1.0)
+        };
+        self
+    }
+
+    /// Share of the run's budget used when this sub-problem was cut (0 at the start, and for a
+    /// sub-problem made outside an engine run): lets a recreate adapt to the time left, e.g.
+    /// cool an annealing schedule over the whole run.
+    pub fn progress(&self) -> f64 {
+        self.progress
     }
 
     /// The sub-instance (node 0 is the depot).

@@ -170,6 +170,39 @@ fn same_seed_same_solution() {
 }
 
 #[test]
+fn sub_problems_carry_the_share_of_the_iterations_done() {
+    /// Records the progress of every sub-problem it gets, then recreates like
+    /// [`NearestNeighbour`].
+    struct Records(Vec<f64>);
+    impl Recreate for Records {
+        fn name(&self) -> &str {
+            "records"
+        }
+        fn recreate(
+            &mut self,
+            batch: &[SubProblem],
+            deadline: Option<std::time::Instant>,
+            rng: &mut SolverRng,
+        ) -> Result<Vec<Solution>, StrategyError> {
+            self.0.extend(batch.iter().map(SubProblem::progress));
+            NearestNeighbour.recreate(batch, deadline, rng)
+        }
+    }
+    let problem = Problem::new(random_instance(60, 4));
+    let mut seen = Records(Vec::new());
+    // The time limit beside the iteration limit does not make progress depend on the clock.
+    engine(&problem, Box::new(Multi::default().with_count(1)))
+        .with_recreate(&mut seen)
+        .with_stop(Stop::any([
+            Stop::Iterations(4),
+            Stop::Time(std::time::Duration::from_secs(600)),
+        ]))
+        .run()
+        .unwrap();
+    assert_eq!(seen.0, [0.0, 0.25, 0.5, 0.75]);
+}
+
+#[test]
 fn best_is_kept_apart_from_a_worsening_current() {
     // Always accepting Keep::Best moves lets the current solution get worse; the result must
     // still be the best ever seen, which the trajectory records.

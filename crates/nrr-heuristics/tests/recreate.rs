@@ -266,6 +266,36 @@ fn sub_solver_warm_start_and_deadline() {
 }
 
 #[test]
+fn run_cooling_follows_the_sub_problems_progress() {
+    let inst = random_instance(80, 40, 11, Metric::RoundedEuclidean, 6);
+    let start = start_solution(&inst, false, 11);
+    let subs = sub_problems(&inst, &start, 2, 5);
+    let solve = |sisr: &mut SisrRecreate, progress: f64| {
+        let batch: Vec<SubProblem> = subs
+            .iter()
+            .cloned()
+            .map(|s| s.with_progress(progress))
+            .collect();
+        sisr.recreate(&batch, None, &mut SolverRng::seed_from_u64(3))
+            .unwrap()
+    };
+    let sisr = || SisrRecreate::new().with_iterations(IterationBudget::Fixed(400));
+    // Without run cooling, progress changes nothing.
+    assert_eq!(solve(&mut sisr(), 0.0), solve(&mut sisr(), 0.9));
+    // With it, progress 0 is the plain schedule, and a late sub-problem anneals colder: other
+    // moves are accepted, the result is still feasible and no worse than the warm start.
+    let mut cooled = sisr().with_run_cooling(0.0);
+    assert_eq!(solve(&mut cooled, 0.0), solve(&mut sisr(), 0.0));
+    let late = solve(&mut cooled, 1.0);
+    assert_ne!(late, solve(&mut sisr(), 1.0));
+    for (sub, sol) in subs.iter().zip(&late) {
+        sol.validate(sub.instance()).unwrap();
+        let cost = sol.cost(sub.instance());
+        assert!(cost <= sub.current_cost() + tolerance(cost));
+    }
+}
+
+#[test]
 fn budgets_and_names() {
     assert_eq!(IterationBudget::Fixed(7).for_customers(100), 7);
     assert_eq!(IterationBudget::PerCustomer(2.5).for_customers(3), 8);

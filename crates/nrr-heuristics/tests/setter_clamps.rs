@@ -57,6 +57,11 @@ fn fractions_are_clamped_and_nan_counts_as_the_lower_bound() {
         sisr().with_blink_rate(f64::NAN),
         sisr().with_blink_rate(0.0),
     );
+    same(sisr().with_run_cooling(2.0), sisr().with_run_cooling(1.0));
+    same(
+        sisr().with_run_cooling(f64::NAN),
+        sisr().with_run_cooling(0.0),
+    );
 }
 
 #[test]

@@ -71,6 +71,7 @@ pub struct SisrRecreate {
     blink_rate: f64,
     start_temperature: f64,
     end_temperature: f64,
+    run_cooling: f64,
     savings_start: bool,
     local_search: bool,
     neighbours: usize,
@@ -87,6 +88,7 @@ impl Default for SisrRecreate {
             blink_rate: 0.01,
             start_temperature: 1.0,
             end_temperature: 0.03,
+            run_cooling: 1.0,
             savings_start: false,
             local_search: true,
             neighbours: 20,
@@ -158,6 +160,18 @@ impl SisrRecreate {
         self
     }
 
+    /// Cooling over the whole run: both temperatures of a sub-problem cut at progress `p` of the
+    /// run's budget ([`SubProblem::progress`]) are multiplied by `factor^p`, so that the
+    /// sub-solves of a late iteration search closer to their warm start (default 1: every
+    /// sub-solve anneals from the same temperatures).
+    ///
+    /// Clamped into [0, 1] (NaN counts as 0, which makes every sub-solve after the start a
+    /// descent).
+    pub fn with_run_cooling(mut self, factor: f64) -> Self {
+        self.run_cooling = crate::clamp_nan_low(factor, 0.0, 1.0);
+        self
+    }
+
     /// Also start from a savings solution of the sub-instance, keeping the better start
     /// (default off: the warm start is usually the better one).
     pub fn with_savings_start(mut self, on: bool) -> Self {
@@ -185,12 +199,25 @@ impl SisrRecreate {
     }
 
     /// Solves `instance`, warm-started from `start` when it is a feasible solution of it, and
-    /// returns a feasible solution no worse than `start`. Stops early at `deadline`.
+    /// returns a feasible solution no worse than `start`. Stops early at `deadline`. Runs at
+    /// the temperatures of progress 0 (see [`SisrRecreate::with_run_cooling`]).
     pub fn solve(
         &self,
         instance: &Instance,
         start: Option<&Solution>,
         deadline: Option<Instant>,
+        rng: &mut SolverRng,
+    ) -> Solution {
+        self.solve_scaled(instance, start, deadline, 1.0, rng)
+    }
+
+    /// [`SisrRecreate::solve`] with both temperatures multiplied by `temperature_scale`.
+    fn solve_scaled(
+        &self,
+        instance: &Instance,
+        start: Option<&Solution>,
+        deadline: Option<Instant>,
+        temperature_scale: f64,
         rng: &mut SolverRng,
     ) -> Solution {
         let start = start.filter(|s| s.validate(instance).is_ok());
@@ -233,9 +260,10 @@ impl SisrRecreate {
         if n >= 2 && iterations > 0 {
             let eps = 1e-9 * m.max_dist().max(1.0);
             let mean_edge = cur.cost / (n + cur.num_used_routes()) as f64;
-            let mut temp = self.start_temperature * mean_edge;
+            let scale = temperature_scale * mean_edge;
+            let mut temp = self.start_temperature * scale;
             // An end temperature of zero cools to a thousandth of the start.
-            let end = match self.end_temperature * mean_edge {
+            let end = match self.end_temperature * scale {
                 e if e > 0.0 => e,
                 _ => temp * 1e-3,
             };
@@ -365,7 +393,8 @@ impl Recreate for SisrRecreate {
     ) -> Result<Vec<Solution>, StrategyError> {
         let this = &*self;
         Ok(solve_batch(batch, rng, |sub, rng| {
-            this.solve(sub.instance(), Some(sub.current()), deadline, rng)
+            let scale = this.run_cooling.powf(sub.progress());
+            this.solve_scaled(sub.instance(), Some(sub.current()), deadline, scale, rng)
         }))
     }
 }
