@@ -180,6 +180,18 @@ fn build_subgraphs(c: &SubGraphsConfig) -> Box<dyn SubGraphBuilder + 'static> {
                 None => b,
             })
         }
+        SubGraphsConfig::Adjacency(p) => {
+            let b = h::AdjacencySubGraphs::default()
+                .with_target(p.target)
+                .with_tolerance(p.tolerance)
+                .with_min_tours(p.min_tours)
+                .with_max_share(p.max_share)
+                .with_links(p.links);
+            Box::new(match p.max_customers {
+                Some(m) => b.with_max_customers(m),
+                None => b,
+            })
+        }
         SubGraphsConfig::TourKnn(p) => Box::new(h::TourKnn::default().with_k(p.k)),
         SubGraphsConfig::AddNn(p) => Box::new(h::AddNn::default().with_target(p.target).with_rule(
             match p.rule {
@@ -264,7 +276,8 @@ fn build_recreate(
                 .with_run_cooling(p.run_cooling)
                 .with_savings_start(p.savings_start)
                 .with_local_search(p.local_search)
-                .with_neighbours(p.neighbours),
+                .with_neighbours(p.neighbours)
+                .with_insertion_neighbours(p.insertion_neighbours),
         ),
         #[cfg(feature = "neural")]
         RecreateConfig::Pomo(p) => {
@@ -356,7 +369,8 @@ mod tests {
             .with_run_cooling(sisr.run_cooling)
             .with_savings_start(sisr.savings_start)
             .with_local_search(sisr.local_search)
-            .with_neighbours(sisr.neighbours);
+            .with_neighbours(sisr.neighbours)
+            .with_insertion_neighbours(sisr.insertion_neighbours);
         same(&built, &h::SisrRecreate::default());
         same(
             &build_acceptance(&AcceptanceConfig::default()).name(),

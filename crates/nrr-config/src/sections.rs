@@ -148,6 +148,9 @@ pub enum SubGraphsConfig {
     TourKnn(TourKnnParams),
     /// Each tour grown by its nearest tours to about `target` customers (`AddNn`).
     AddNn(AddNnParams),
+    /// Disjoint SGs grown along the near-neighbour links between tours, cut by the sweep's
+    /// rule (`AdjacencySubGraphs`).
+    Adjacency(AdjacencySubGraphsParams),
 }
 
 /// Parameters of the sweep SGs.
@@ -182,6 +185,39 @@ impl Default for SweepSubGraphsParams {
             min_tours: 2,
             max_customers: None,
             max_share: 1.0,
+        }
+    }
+}
+
+/// Parameters of the adjacency SGs (the closing rule's as in the sweep).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+#[non_exhaustive]
+pub struct AdjacencySubGraphsParams {
+    /// Customers per SG.
+    pub target: usize,
+    /// Relative size tolerance around the target, in [0, 1].
+    pub tolerance: f64,
+    /// Fewest tours per SG, where tours are long.
+    pub min_tours: usize,
+    /// Largest SG the tour minimum may build, in customers; no limit when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_customers: Option<usize>,
+    /// Share of all customers up to which the tour minimum may grow an SG, in (0, 1].
+    pub max_share: f64,
+    /// Nearest neighbours per customer that link its tour to theirs.
+    pub links: usize,
+}
+
+impl Default for AdjacencySubGraphsParams {
+    fn default() -> Self {
+        Self {
+            target: nrr_heuristics::subgraphs::DEFAULT_TARGET,
+            tolerance: 0.15,
+            min_tours: 2,
+            max_customers: None,
+            max_share: 1.0,
+            links: 5,
         }
     }
 }
@@ -337,6 +373,7 @@ impl SubGraphsConfig {
             SubGraphsConfig::Sweep(_) => "sweep",
             SubGraphsConfig::TourKnn(_) => "tour-knn",
             SubGraphsConfig::AddNn(_) => "add-nn",
+            SubGraphsConfig::Adjacency(_) => "adjacency",
         }
     }
 }
@@ -436,6 +473,10 @@ pub struct SisrParams {
     pub local_search: bool,
     /// Nearest neighbours per customer scanned by that local search.
     pub neighbours: usize,
+    /// Granular reinsertion: a removed customer is tried only next to its this many nearest
+    /// customers, falling back to every position when none of those is feasible (0: every
+    /// position, as in SISR).
+    pub insertion_neighbours: usize,
 }
 
 impl Default for SisrParams {
@@ -453,6 +494,7 @@ impl Default for SisrParams {
             savings_start: false,
             local_search: true,
             neighbours: 20,
+            insertion_neighbours: 0,
         }
     }
 }

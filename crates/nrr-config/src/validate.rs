@@ -109,6 +109,16 @@ fn validate_search(s: &SearchConfig) -> Result<(), ConfigError> {
             }
             c.range("max_share", p.max_share, 0.0, 1.0)?;
         }
+        SubGraphsConfig::Adjacency(p) => {
+            c.at_least("target", p.target as u64, 1)?;
+            c.range("tolerance", p.tolerance, 0.0, 1.0)?;
+            c.at_least("min_tours", p.min_tours as u64, 1)?;
+            if let Some(m) = p.max_customers {
+                c.at_least("max_customers", m as u64, 1)?;
+            }
+            c.range("max_share", p.max_share, 0.0, 1.0)?;
+            c.at_least("links", p.links as u64, 1)?;
+        }
         SubGraphsConfig::TourKnn(_) => {}
         SubGraphsConfig::AddNn(p) => c.at_least("target", p.target as u64, 1)?,
     }
@@ -235,5 +245,26 @@ mod tests {
         assert!(e.contains("search.recreate.starts"), "{e}");
         let e = error_of(Preset::NrrHeuristic, "search.subgraphs.tolerance", "nan");
         assert!(e.contains("tolerance"), "{e}");
+    }
+
+    #[test]
+    fn adjacency_sgs_are_checked_like_the_sweep() {
+        let mut config = Preset::NrrHeuristic.config();
+        config.set("search.subgraphs.kind", "adjacency").unwrap();
+        config.set("search.subgraphs.min_tours", "16").unwrap();
+        for (key, value, says) in [
+            ("links", "0", "at least 1"),
+            ("max_share", "2", "[0, 1]"),
+            ("target", "0", "at least 1"),
+        ] {
+            let key = format!("search.subgraphs.{key}");
+            match config.clone().set(&key, value) {
+                Err(e @ ConfigError::Set { .. }) => {
+                    let e = e.to_string();
+                    assert!(e.contains(&key) && e.contains(says), "{e}");
+                }
+                other => panic!("{key}={value}: {other:?}"),
+            }
+        }
     }
 }

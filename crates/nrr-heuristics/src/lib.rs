@@ -1,10 +1,12 @@
 //! `nrr-heuristics`: heuristic strategies for the `nrr-core` engine.
 //!
-//! Initial solutions (Clarke-Wright savings, sweep), sub-graph construction (sweep, tour_knn,
-//! add_nn), scoring without a model, recreate heuristics (best insertion, a strong sub-solver)
-//! and acceptance rules (simulated annealing, greedy, threshold accepting).
+//! Initial solutions (Clarke-Wright savings, sweep), sub-graph construction (sweep, adjacency,
+//! tour_knn, add_nn), scoring without a model, recreate heuristics (best insertion, a strong
+//! sub-solver) and acceptance rules (simulated annealing, greedy, threshold accepting).
 #![deny(missing_docs)]
 pub mod accept;
+pub mod adjacency;
+pub use adjacency::AdjacencySubGraphs;
 pub mod granular;
 pub use granular::{GranularSearch, Improved};
 pub mod recreate;

@@ -126,25 +126,26 @@ impl SweepSubGraphs {
         self
     }
 
+    /// The closing rule for an instance whose tours have `total` customers.
+    pub(crate) fn closing_rule(&self, total: usize) -> ClosingRule {
+        ClosingRule::new(
+            self.target,
+            self.tolerance,
+            self.min_tours,
+            self.max_customers,
+            self.max_share,
+            total,
+        )
+    }
+
     /// Groups the tour sequence `seq` into SGs (tour-id lists) by the closing rule.
     fn group(&self, seq: impl Iterator<Item = TourId>, sizes: &[usize]) -> Vec<Vec<TourId>> {
-        let target = self.target as f64;
-        let (lo, hi) = (
-            target * (1.0 - self.tolerance),
-            target * (1.0 + self.tolerance),
-        );
-        // The tour minimum may grow an SG up to this size, the size target always.
-        let total: usize = sizes.iter().sum();
-        let grow_cap = (self.max_share * total as f64).max(hi);
+        let rule = self.closing_rule(sizes.iter().sum());
         let mut groups: Vec<Vec<TourId>> = Vec::new();
         let mut current: Vec<TourId> = Vec::new();
         let mut size = 0usize;
         for t in seq {
-            let (s, next) = (size as f64, sizes[t] as f64);
-            let full = current.len() >= 2 && size + sizes[t] > self.max_customers;
-            let enough =
-                current.len() >= self.min_tours || (current.len() >= 2 && s + next > grow_cap);
-            if full || enough && (s > lo || s + next > hi) {
+            if rule.closes_before(current.len(), size, sizes[t]) {
                 groups.push(std::mem::take(&mut current));
                 size = 0;
             }
@@ -164,14 +165,65 @@ impl SweepSubGraphs {
         } else {
             last
         };
-        let merged = weight(&groups[into]) + weight(&current);
-        let too_big = merged > self.max_customers || merged as f64 > grow_cap;
-        if current.len() >= self.min_tours || (current.len() >= 2 && too_big) {
+        if rule.keeps_leftover(current.len(), weight(&groups[into]) + weight(&current)) {
             groups.push(current);
         } else {
             groups[into].extend(current);
         }
         groups
+    }
+}
+
+/// When an SG built tour by tour is closed (shared by the sweep and adjacency builders).
+///
+/// The open SG is closed before the next tour is added once it holds at least `min_tours`
+/// tours (or 2 tours and the next would take it past the share cap) and either its size
+/// exceeds `(1 − tol) · n_target` or the next tour would push it past `(1 + tol) · n_target`;
+/// an SG of 2 tours or more is always closed before passing `max_customers`.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ClosingRule {
+    lo: f64,
+    hi: f64,
+    grow_cap: f64,
+    min_tours: usize,
+    max_customers: usize,
+}
+
+impl ClosingRule {
+    fn new(
+        target: usize,
+        tolerance: f64,
+        min_tours: usize,
+        max_customers: usize,
+        max_share: f64,
+        total: usize,
+    ) -> Self {
+        let target = target as f64;
+        let (lo, hi) = (target * (1.0 - tolerance), target * (1.0 + tolerance));
+        Self {
+            lo,
+            hi,
+            // The tour minimum may grow an SG up to this size, the size target always.
+            grow_cap: (max_share * total as f64).max(hi),
+            min_tours,
+            max_customers,
+        }
+    }
+
+    /// Whether an open SG of `tours` tours and `size` customers is closed before a tour of
+    /// `next` customers.
+    pub(crate) fn closes_before(&self, tours: usize, size: usize, next: usize) -> bool {
+        let (s, n) = (size as f64, next as f64);
+        let full = tours >= 2 && size + next > self.max_customers;
+        let enough = tours >= self.min_tours || (tours >= 2 && s + n > self.grow_cap);
+        full || enough && (s > self.lo || s + n > self.hi)
+    }
+
+    /// Whether a leftover SG of `tours` tours at the end stays on its own rather than being
+    /// merged into a neighbour, the merged SG having `merged` customers.
+    pub(crate) fn keeps_leftover(&self, tours: usize, merged: usize) -> bool {
+        let too_big = merged > self.max_customers || merged as f64 > self.grow_cap;
+        tours >= self.min_tours || (tours >= 2 && too_big)
     }
 }
 

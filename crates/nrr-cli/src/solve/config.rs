@@ -127,7 +127,7 @@ impl ConfigArgs {
             (
                 "--sg-target",
                 "subgraphs.target",
-                &["sweep", "add-nn"],
+                &["sweep", "adjacency", "add-nn"],
                 self.sg_target.map(|n| n.to_string()),
             ),
             (

@@ -1,0 +1,341 @@
+//! Adjacency SGs: tours grouped by the near-neighbour links between their customers, so that
+//! an SG holds tours that actually interleave, whatever their centres' angles.
+
+use crate::subgraphs::SweepSubGraphs;
+use nrr_core::{Problem, SolverRng, SubGraph, SubGraphBuilder, TourId, WorkingSolution};
+use rand::Rng;
+use std::collections::BinaryHeap;
+
+/// Partitions the tours into disjoint SGs grown along the tour adjacency graph.
+///
+/// Two tours are linked by every customer of one that has a customer of the other among its
+/// `links` nearest neighbours ([`Problem::neighbours`], default 5); the weight of a pair of
+/// tours is the number of such links. An SG starts at a random tour and grows by the unplaced
+/// tour with the most links into it (ties in a random order drawn per call) until the sweep
+/// builder's closing rule closes it ([`SweepSubGraphs`]: size target and tolerance, tour
+/// minimum, share cap, customer cap); the tour that did not fit starts the next SG, so SGs
+/// tile the plane like a growing front. When no unplaced tour is linked to the open SG, the
+/// next one in a random order is taken. A leftover of fewer than the tour minimum at the end is
+/// merged into the SG it has the most links with, within the same caps as the sweep.
+///
+/// Unlike the sweep, whose SGs are runs of tours in the angular order of their centres, the
+/// SGs change shape from one call to the next and follow interleaved tours, e.g. long tours
+/// from a depot at the edge of the customers. A call costs `O(n · links)` for the links (one
+/// pass over the customers) plus `O(T log T)` for `T` tours.
+///
+/// ```
+/// use nrr_heuristics::AdjacencySubGraphs;
+/// use nrr_core::SubGraphBuilder;
+///
+/// let mut builder = AdjacencySubGraphs::default().with_target(200).with_min_tours(16);
+/// assert_eq!(builder.name(), "adjacency");
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct AdjacencySubGraphs {
+    rule: SweepSubGraphs,
+    links: usize,
+}
+
+impl Default for AdjacencySubGraphs {
+    /// The sweep's closing defaults (`n_target = 100`, tolerance 0.15, at least 2 tours), 5
+    /// links per customer.
+    fn default() -> Self {
+        Self {
+            rule: SweepSubGraphs::default(),
+            links: 5,
+        }
+    }
+}
+
+impl AdjacencySubGraphs {
+    /// Target SG size in customers (default 100; see [`SweepSubGraphs::with_target`]).
+    pub fn with_target(mut self, target: usize) -> Self {
+        self.rule = self.rule.with_target(target);
+        self
+    }
+
+    /// Relative size tolerance (default 0.15; see [`SweepSubGraphs::with_tolerance`]).
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.rule = self.rule.with_tolerance(tolerance);
+        self
+    }
+
+    /// Fewest tours an SG is closed with (default 2; see [`SweepSubGraphs::with_min_tours`]).
+    pub fn with_min_tours(mut self, tours: usize) -> Self {
+        self.rule = self.rule.with_min_tours(tours);
+        self
+    }
+
+    /// Largest SG the tour minimum may build (see [`SweepSubGraphs::with_max_customers`]).
+    pub fn with_max_customers(mut self, customers: usize) -> Self {
+        self.rule = self.rule.with_max_customers(customers);
+        self
+    }
+
+    /// Share of the customers up to which the tour minimum may grow an SG (see
+    /// [`SweepSubGraphs::with_max_share`]).
+    pub fn with_max_share(mut self, share: f64) -> Self {
+        self.rule = self.rule.with_max_share(share);
+        self
+    }
+
+    /// Nearest neighbours per customer that count as links (default 5, at least 1; capped at
+    /// the problem's neighbour lists).
+    ///
+    /// 0 is raised to 1.
+    pub fn with_links(mut self, links: usize) -> Self {
+        self.links = links.max(1);
+        self
+    }
+}
+
+/// The tour adjacency graph: for every tour, its linked tours and link counts, by tour id.
+fn tour_links(problem: &Problem, state: &WorkingSolution, links: usize) -> Vec<Vec<(TourId, u32)>> {
+    let tours = state.tours();
+    let mut tour_of = vec![TourId::MAX; problem.instance().num_nodes()];
+    for (t, tour) in tours.iter().enumerate() {
+        for &c in tour.customers() {
+            tour_of[c as usize] = t;
+        }
+    }
+    let nb = problem.neighbours();
+    let mut pairs: Vec<(TourId, TourId)> = Vec::new();
+    for (t, tour) in tours.iter().enumerate() {
+        for &c in tour.customers() {
+            let near = nb.of(c);
+            for &u in &near[..links.min(near.len())] {
+                let o = tour_of[u as usize];
+                if o != t && o != TourId::MAX {
+                    pairs.push((t, o));
+                    pairs.push((o, t));
+                }
+            }
+        }
+    }
+    pairs.sort_unstable();
+    let mut adjacency = vec![Vec::new(); tours.len()];
+    for run in pairs.chunk_by(|a, b| a == b) {
+        let (a, b) = run[0];
+        adjacency[a].push((b, run.len() as u32));
+    }
+    adjacency
+}
+
+impl SubGraphBuilder for AdjacencySubGraphs {
+    fn name(&self) -> &str {
+        "adjacency"
+    }
+
+    fn build(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        rng: &mut SolverRng,
+    ) -> Vec<SubGraph> {
+        let t = state.tours().len();
+        if t == 0 {
+            return Vec::new();
+        }
+        let sizes: Vec<usize> = state.tours().iter().map(|x| x.len()).collect();
+        let rule = self.rule.closing_rule(sizes.iter().sum());
+        let adjacency = tour_links(problem, state, self.links);
+        // Random tie-breaks and a random order of fresh starts, drawn once per call.
+        let tie: Vec<u32> = (0..t).map(|_| rng.random()).collect();
+        let mut starts: Vec<TourId> = (0..t).collect();
+        starts.sort_unstable_by_key(|&x| tie[x]);
+        let mut starts = starts.into_iter();
+
+        let mut placed = vec![false; t];
+        let mut weight = vec![0u32; t];
+        let mut touched: Vec<TourId> = Vec::new();
+        let mut frontier: BinaryHeap<(u32, u32, TourId)> = BinaryHeap::new();
+        let mut group_of = vec![usize::MAX; t];
+        let mut groups: Vec<Vec<TourId>> = Vec::new();
+        let mut current: Vec<TourId> = Vec::new();
+        let mut size = 0usize;
+        loop {
+            // The unplaced tour with the most links into the open SG, else a fresh start.
+            let mut next = None;
+            while let Some((w, _, x)) = frontier.pop() {
+                if !placed[x] && w == weight[x] {
+                    next = Some(x);
+                    break;
+                }
+            }
+            let next = match next.or_else(|| starts.find(|&x| !placed[x])) {
+                Some(x) => x,
+                None => break,
+            };
+            if rule.closes_before(current.len(), size, sizes[next]) {
+                groups.push(std::mem::take(&mut current));
+                size = 0;
+                for &x in &touched {
+                    weight[x] = 0;
+                }
+                touched.clear();
+                frontier.clear();
+            }
+            placed[next] = true;
+            group_of[next] = groups.len();
+            current.push(next);
+            size += sizes[next];
+            for &(x, w) in &adjacency[next] {
+                if !placed[x] {
+                    if weight[x] == 0 {
+                        touched.push(x);
+                    }
+                    weight[x] += w;
+                    frontier.push((weight[x], tie[x], x));
+                }
+            }
+        }
+        if !current.is_empty() {
+            merge_leftover(&mut groups, current, &group_of, &adjacency, &sizes, rule);
+        }
+        groups
+            .into_iter()
+            .map(|g| SubGraph::new(state, g))
+            .collect()
+    }
+}
+
+/// Adds the last, still open SG: on its own, or merged into the closed SG it has the most
+/// links with (ties: the smaller one) when the closing rule says so.
+fn merge_leftover(
+    groups: &mut Vec<Vec<TourId>>,
+    leftover: Vec<TourId>,
+    group_of: &[usize],
+    adjacency: &[Vec<(TourId, u32)>],
+    sizes: &[usize],
+    rule: crate::subgraphs::ClosingRule,
+) {
+    let own = groups.len();
+    let weight = |g: &[TourId]| g.iter().map(|&x| sizes[x]).sum::<usize>();
+    let mut links = vec![0u64; own];
+    for &x in &leftover {
+        for &(y, w) in &adjacency[x] {
+            if group_of[y] < own {
+                links[group_of[y]] += u64::from(w);
+            }
+        }
+    }
+    let into = (0..own).filter(|&g| links[g] > 0).max_by(|&a, &b| {
+        links[a]
+            .cmp(&links[b])
+            .then(weight(&groups[b]).cmp(&weight(&groups[a])))
+            .then(b.cmp(&a))
+    });
+    match into {
+        Some(g) if !rule.keeps_leftover(leftover.len(), weight(&groups[g]) + weight(&leftover)) => {
+            groups[g].extend(leftover)
+        }
+        _ => groups.push(leftover),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::{Instance, Metric, Solution};
+    use rand::SeedableRng;
+
+    /// `rows × cols` tours of `per` customers, each a horizontal strip of a grid, so that tour
+    /// `(r, c)` is linked to `(r ± 1, c)` and `(r, c ± 1)` only.
+    fn strips(rows: usize, cols: usize, per: usize) -> (Problem, WorkingSolution) {
+        let mut coords = vec![Point2::new(-50.0, -50.0)];
+        let mut routes = Vec::new();
+        for r in 0..rows {
+            for c in 0..cols {
+                let mut route = Vec::new();
+                for j in 0..per {
+                    coords.push(Point2::new((c * per + j) as f64 * 10.0, r as f64 * 10.0));
+                    route.push((coords.len() - 1) as u32);
+                }
+                routes.push(route);
+            }
+        }
+        let n = coords.len() - 1;
+        let mut demands = vec![1; n + 1];
+        demands[0] = 0;
+        let inst = Instance::new("strips", coords, demands, per as u32, Metric::Euclidean).unwrap();
+        let state = WorkingSolution::from_solution(&inst, &Solution::new(routes));
+        (Problem::new(inst), state)
+    }
+
+    #[test]
+    fn partitions_every_tour_once_with_sizes_in_bounds() {
+        let (problem, state) = strips(8, 6, 10);
+        let mut builder = AdjacencySubGraphs::default().with_target(60);
+        for seed in 0..20 {
+            let mut rng = SolverRng::seed_from_u64(seed);
+            let sgs = builder.build(&problem, &state, &mut rng);
+            let mut seen = vec![0; state.tours().len()];
+            for sg in &sgs {
+                for &t in sg.tours() {
+                    seen[t] += 1;
+                }
+                assert!(sg.num_customers() <= 70 + 10, "{}", sg.num_customers());
+            }
+            assert!(seen.iter().all(|&k| k == 1), "every tour in exactly one SG");
+            assert!(sgs.iter().filter(|g| g.num_customers() >= 50).count() >= sgs.len() - 1);
+        }
+    }
+
+    #[test]
+    fn sgs_hold_linked_tours_and_change_shape() {
+        let (problem, state) = strips(6, 6, 10);
+        let mut builder = AdjacencySubGraphs::default().with_target(40);
+        let adjacency = tour_links(&problem, &state, 5);
+        let linked = |a: TourId, b: TourId| adjacency[a].iter().any(|&(x, _)| x == b);
+        let mut shapes = std::collections::HashSet::new();
+        for seed in 0..10 {
+            let sgs = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(seed));
+            for sg in &sgs {
+                shapes.insert(sg.key());
+                // Grown along links: every tour but the first is linked to an earlier one,
+                // unless the SG ran out of linked tours (not on a connected grid of 4 tours).
+                let tours = sg.tours();
+                if tours.len() > 1 {
+                    assert!(
+                        tours
+                            .iter()
+                            .all(|&a| tours.iter().any(|&b| b != a && linked(a, b))),
+                        "{tours:?}"
+                    );
+                }
+            }
+        }
+        assert!(
+            shapes.len() > 20,
+            "{} distinct SGs over 10 calls",
+            shapes.len()
+        );
+    }
+
+    #[test]
+    fn deterministic_per_seed_and_empty_without_tours() {
+        let (problem, state) = strips(4, 5, 8);
+        let mut builder = AdjacencySubGraphs::default().with_target(30);
+        let a = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(3));
+        let b = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(3));
+        assert_eq!(a, b);
+        let empty = WorkingSolution::from_solution(problem.instance(), &Solution::new(vec![]));
+        assert!(
+            builder
+                .build(&problem, &empty, &mut SolverRng::seed_from_u64(3))
+                .is_empty()
+        );
+    }
+
+    #[test]
+    fn tour_minimum_sizes_sgs_in_tours() {
+        let (problem, state) = strips(6, 4, 10);
+        let mut builder = AdjacencySubGraphs::default()
+            .with_target(20)
+            .with_min_tours(6);
+        let sgs = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(1));
+        assert_eq!(sgs.len(), 4);
+        assert!(sgs.iter().all(|g| g.tours().len() == 6));
+    }
+}
