@@ -276,8 +276,7 @@ fn build_recreate(
                 .with_run_cooling(p.run_cooling)
                 .with_savings_start(p.savings_start)
                 .with_local_search(p.local_search)
-                .with_neighbours(p.neighbours)
-                .with_insertion_neighbours(p.insertion_neighbours),
+                .with_neighbours(p.neighbours),
         ),
         #[cfg(feature = "neural")]
         RecreateConfig::Pomo(p) => {
@@ -369,8 +368,7 @@ mod tests {
             .with_run_cooling(sisr.run_cooling)
             .with_savings_start(sisr.savings_start)
             .with_local_search(sisr.local_search)
-            .with_neighbours(sisr.neighbours)
-            .with_insertion_neighbours(sisr.insertion_neighbours);
+            .with_neighbours(sisr.neighbours);
         same(&built, &h::SisrRecreate::default());
         same(
             &build_acceptance(&AcceptanceConfig::default()).name(),

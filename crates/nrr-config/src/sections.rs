@@ -473,10 +473,6 @@ pub struct SisrParams {
     pub local_search: bool,
     /// Nearest neighbours per customer scanned by that local search.
     pub neighbours: usize,
-    /// Granular reinsertion: a removed customer is tried only next to its this many nearest
-    /// customers, falling back to every position when none of those is feasible (0: every
-    /// position, as in SISR).
-    pub insertion_neighbours: usize,
 }
 
 impl Default for SisrParams {
@@ -494,7 +490,6 @@ impl Default for SisrParams {
             savings_start: false,
             local_search: true,
             neighbours: 20,
-            insertion_neighbours: 0,
         }
     }
 }

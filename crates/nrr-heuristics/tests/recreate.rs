@@ -113,26 +113,19 @@ proptest! {
             .recreate(&batch, None, &mut rng)
             .unwrap();
         let solved = quick_sisr().recreate(&batch, None, &mut rng).unwrap();
-        let granular = quick_sisr()
-            .with_insertion_neighbours(4)
-            .recreate(&batch, None, &mut rng)
-            .unwrap();
         prop_assert_eq!(inserted.len(), batch.len());
         prop_assert_eq!(farthest.len(), batch.len());
         prop_assert_eq!(solved.len(), batch.len());
-        prop_assert_eq!(granular.len(), batch.len());
         for (k, sub) in batch.iter().enumerate() {
-            for sol in [&inserted[k], &farthest[k], &solved[k], &granular[k]] {
+            for sol in [&inserted[k], &farthest[k], &solved[k]] {
                 prop_assert!(sol.validate(sub.instance()).is_ok(), "{:?}", sol.validate(sub.instance()));
                 prop_assert!(sub.lift(sol).is_ok());
             }
-            for sol in [&solved[k], &granular[k]] {
-                let cost = sol.cost(sub.instance());
-                prop_assert!(
-                    cost <= sub.current_cost() + tolerance(sub.current_cost()),
-                    "sisr {} > current {}", cost, sub.current_cost()
-                );
-            }
+            let cost = solved[k].cost(sub.instance());
+            prop_assert!(
+                cost <= sub.current_cost() + tolerance(sub.current_cost()),
+                "sisr {} > current {}", cost, sub.current_cost()
+            );
         }
     }
 
@@ -149,7 +142,6 @@ proptest! {
         for recreate in [
             &mut BestInsertion::new() as &mut dyn Recreate,
             &mut quick_sisr(),
-            &mut quick_sisr().with_insertion_neighbours(4),
         ] {
             let a = recreate.recreate(&batch, None, &mut SolverRng::seed_from_u64(seed)).unwrap();
             let b = recreate.recreate(&batch, None, &mut SolverRng::seed_from_u64(seed)).unwrap();

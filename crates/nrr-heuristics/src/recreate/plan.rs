@@ -16,9 +16,6 @@ pub(crate) struct Plan {
     pub loads: Vec<u32>,
     /// Route index of every node (`route_of[0]` is unused), [`UNROUTED`] if removed.
     pub route_of: Vec<u32>,
-    /// Position of every routed customer in its route (stale for unrouted ones). Kept by the
-    /// plan's own edits and [`Plan::refresh_edges`]; direct route edits must end with it.
-    pub pos_of: Vec<u32>,
     /// `edges[r][p]`: length of the edge entering position `p` of route `r` (depot at both
     /// ends, so `routes[r].len() + 1` entries; empty for an empty route).
     pub edges: Vec<Vec<f64>>,
@@ -31,7 +28,6 @@ impl Clone for Plan {
             routes: self.routes.clone(),
             loads: self.loads.clone(),
             route_of: self.route_of.clone(),
-            pos_of: self.pos_of.clone(),
             edges: self.edges.clone(),
             cost: self.cost,
         }
@@ -42,7 +38,6 @@ impl Clone for Plan {
         self.routes.clone_from(&source.routes);
         self.loads.clone_from(&source.loads);
         self.route_of.clone_from(&source.route_of);
-        self.pos_of.clone_from(&source.pos_of);
         self.edges.clone_from(&source.edges);
         self.cost = source.cost;
     }
@@ -55,7 +50,6 @@ impl Plan {
             routes: Vec::new(),
             loads: Vec::new(),
             route_of: vec![UNROUTED; m.num_nodes()],
-            pos_of: vec![0; m.num_nodes()],
             edges: Vec::new(),
             cost: 0.0,
         }
@@ -97,9 +91,6 @@ impl Plan {
             edges.push(m.get(prev, c));
             prev = c;
         }
-        for (i, &c) in route.iter().enumerate() {
-            self.pos_of[c as usize] = i as u32;
-        }
     }
 
     /// Recomputes the total cost from the matrix (drops accumulated rounding noise).
@@ -137,7 +128,6 @@ impl Plan {
         self.routes[id].push(c);
         self.loads[id] = m.demand(c);
         self.route_of[c as usize] = id as u32;
-        self.pos_of[c as usize] = 0;
         let d = m.get(0, c);
         self.edges[id].clear();
         self.edges[id].extend([d, d]);
@@ -152,9 +142,6 @@ impl Plan {
         self.edges[r][pos] = m.get(prev, c);
         self.edges[r].insert(pos + 1, m.get(c, next));
         self.routes[r].insert(pos, c);
-        for (i, &x) in self.routes[r].iter().enumerate().skip(pos) {
-            self.pos_of[x as usize] = i as u32;
-        }
         self.loads[r] += m.demand(c);
         self.route_of[c as usize] = r as u32;
         self.cost += delta;
@@ -221,74 +208,6 @@ impl Plan {
             }
         }
         best
-    }
-
-    /// Cheapest feasible insertion of `c` among the positions next to the customers of `near`
-    /// (before and after each routed one) and, when the depot is no farther from `c` than the
-    /// last of `near`, the first and last position of every route; each position skipped with
-    /// the blinker's probability. `None` when none of them is feasible. Costs `O(|near|)`
-    /// (plus the routes when the depot is near) instead of the plan's size.
-    pub fn best_insertion_near(
-        &self,
-        m: &DistanceMatrix,
-        c: u32,
-        near: &[u32],
-        blinker: &mut Blinker,
-        rng: &mut SolverRng,
-    ) -> Option<(usize, usize, f64)> {
-        let demand = m.demand(c);
-        let cap = m.capacity();
-        let dc = m.row(c);
-        let mut best: Option<(usize, usize, f64)> = None;
-        let mut consider = |r: usize, pos: usize, blinker: &mut Blinker, rng: &mut SolverRng| {
-            if blinker.blink(rng) {
-                return;
-            }
-            let route = &self.routes[r];
-            let prev = if pos == 0 { 0 } else { route[pos - 1] };
-            let next = route.get(pos).copied().unwrap_or(0);
-            let delta = dc[prev as usize] + dc[next as usize] - self.edges[r][pos];
-            if best.is_none_or(|(_, _, d)| delta < d) {
-                best = Some((r, pos, delta));
-            }
-        };
-        for &u in near {
-            let r = self.route_of[u as usize];
-            if r == UNROUTED || self.loads[r as usize] + demand > cap {
-                continue;
-            }
-            let (r, p) = (r as usize, self.pos_of[u as usize] as usize);
-            consider(r, p, blinker, rng);
-            consider(r, p + 1, blinker, rng);
-        }
-        let depot_is_near = near.last().is_some_and(|&u| dc[0] <= dc[u as usize]);
-        if depot_is_near {
-            for (r, route) in self.routes.iter().enumerate() {
-                if route.is_empty() || self.loads[r] + demand > cap {
-                    continue;
-                }
-                consider(r, 0, blinker, rng);
-                consider(r, route.len(), blinker, rng);
-            }
-        }
-        best
-    }
-
-    /// Inserts `c` at the cheapest position next to one of its `near` customers (see
-    /// [`Plan::best_insertion_near`]); when none is feasible, at its cheapest position anywhere
-    /// ([`Plan::insert_cheapest`]).
-    pub fn insert_near(
-        &mut self,
-        m: &DistanceMatrix,
-        c: u32,
-        near: &[u32],
-        blinker: &mut Blinker,
-        rng: &mut SolverRng,
-    ) {
-        match self.best_insertion_near(m, c, near, blinker, rng) {
-            Some((r, pos, delta)) => self.insert_at(m, c, r, pos, delta),
-            None => self.insert_cheapest(m, c, blinker, rng),
-        }
     }
 
     /// Inserts `c` at its cheapest position (see [`Plan::best_insertion`]), or on a new route
@@ -419,122 +338,7 @@ impl Blinker {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use nalgebra::Point2;
-    use nrr_core::{Instance, Metric};
     use rand::SeedableRng;
-
-    fn random_instance(n: usize, seed: u64) -> Instance {
-        let mut rng = SolverRng::seed_from_u64(seed);
-        let coords = (0..=n)
-            .map(|_| Point2::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
-            .collect();
-        let mut demands: Vec<u32> = (0..=n).map(|_| rng.random_range(1..10)).collect();
-        demands[0] = 0;
-        Instance::new("plan", coords, demands, 60, Metric::RoundedEuclidean).unwrap()
-    }
-
-    fn assert_positions_match(plan: &Plan) {
-        for (r, route) in plan.routes.iter().enumerate() {
-            for (i, &c) in route.iter().enumerate() {
-                assert_eq!(plan.route_of[c as usize], r as u32);
-                assert_eq!(plan.pos_of[c as usize], i as u32, "customer {c}");
-            }
-        }
-    }
-
-    #[test]
-    fn positions_follow_insertions_and_removals() {
-        let inst = random_instance(80, 1);
-        let m = DistanceMatrix::new(&inst);
-        let mut rng = SolverRng::seed_from_u64(2);
-        let mut plan = Plan::empty(&m);
-        let mut never = Blinker::never();
-        for c in 1..=80 {
-            plan.insert_cheapest(&m, c, &mut never, &mut rng);
-            assert_positions_match(&plan);
-        }
-        let mut removed = Vec::new();
-        for r in 0..plan.routes.len() {
-            let len = plan.routes[r].len();
-            if len >= 4 {
-                plan.remove_positions(&m, r, 1..len - 1, 2..3, &mut removed);
-                assert_positions_match(&plan);
-            }
-        }
-        let near = m.nearest_customers(10);
-        for &c in &removed {
-            plan.insert_near(&m, c, &near[c as usize - 1], &mut never, &mut rng);
-            assert_positions_match(&plan);
-        }
-        let sol = plan.to_solution();
-        sol.validate(&inst).unwrap();
-        assert!((sol.cost(&inst) - plan.cost).abs() < 1e-6);
-    }
-
-    #[test]
-    fn insertion_near_every_customer_is_the_full_scan() {
-        for seed in 0..10 {
-            let inst = random_instance(60, seed);
-            let m = DistanceMatrix::new(&inst);
-            let mut rng = SolverRng::seed_from_u64(seed);
-            let mut never = Blinker::never();
-            let mut plan = Plan::empty(&m);
-            for c in 1..=50 {
-                plan.insert_cheapest(&m, c, &mut never, &mut rng);
-            }
-            let everyone = m.nearest_customers(59);
-            for c in 51..=60 {
-                let full = plan.best_insertion(&m, c, &mut never, &mut rng);
-                let near = plan.best_insertion_near(
-                    &m,
-                    c,
-                    &everyone[c as usize - 1],
-                    &mut never,
-                    &mut rng,
-                );
-                match (full, near) {
-                    (Some((_, _, a)), Some((_, _, b))) => assert!((a - b).abs() < 1e-9),
-                    (None, None) => {}
-                    other => panic!("full scan and near scan disagree: {other:?}"),
-                }
-                plan.insert_cheapest(&m, c, &mut never, &mut rng);
-            }
-        }
-    }
-
-    #[test]
-    fn insertion_near_a_few_customers_never_beats_the_full_scan() {
-        let inst = random_instance(60, 7);
-        let m = DistanceMatrix::new(&inst);
-        let mut rng = SolverRng::seed_from_u64(7);
-        let mut never = Blinker::never();
-        let mut plan = Plan::empty(&m);
-        for c in 1..=55 {
-            plan.insert_cheapest(&m, c, &mut never, &mut rng);
-        }
-        let near = m.nearest_customers(5);
-        let mut found_any = false;
-        for c in 56..=60 {
-            let full = plan.best_insertion(&m, c, &mut never, &mut rng);
-            let found =
-                plan.best_insertion_near(&m, c, &near[c as usize - 1], &mut never, &mut rng);
-            if let Some((r, pos, delta)) = found {
-                found_any = true;
-                let (_, _, full) = full.expect("a feasible near position is a feasible position");
-                assert!(delta >= full - 1e-9);
-                let mut with = plan.clone();
-                with.insert_at(&m, c, r, pos, delta);
-                let mut check = with.clone();
-                check.recompute_cost(&m);
-                assert!(
-                    (check.cost - with.cost).abs() < 1e-6,
-                    "delta is the cost change"
-                );
-            }
-            plan.insert_cheapest(&m, c, &mut never, &mut rng);
-        }
-        assert!(found_any);
-    }
 
     #[test]
     fn blink_rate_is_about_right() {

@@ -75,7 +75,6 @@ pub struct SisrRecreate {
     savings_start: bool,
     local_search: bool,
     neighbours: usize,
-    insertion_neighbours: usize,
 }
 
 impl Default for SisrRecreate {
@@ -93,7 +92,6 @@ impl Default for SisrRecreate {
             savings_start: false,
             local_search: true,
             neighbours: 20,
-            insertion_neighbours: 0,
         }
     }
 }
@@ -195,16 +193,6 @@ impl SisrRecreate {
         self
     }
 
-    /// Granular reinsertion (default 0: off): a removed customer is tried only next to its
-    /// `k` nearest customers of the sub-problem (before and after each routed one, and next to
-    /// the depot when the depot is among the nearest), falling back to every position when
-    /// none of those is feasible. The scan then costs `O(k)` instead of the SG's size, which on
-    /// long tours is most of an iteration.
-    pub fn with_insertion_neighbours(mut self, k: usize) -> Self {
-        self.insertion_neighbours = k;
-        self
-    }
-
     /// The iteration budget in use.
     pub fn iterations(&self) -> IterationBudget {
         self.iterations
@@ -241,11 +229,7 @@ impl SisrRecreate {
         }
         let m = DistanceMatrix::new(instance);
         let n = m.num_customers();
-        let nb = m.nearest_customers(
-            RUIN_NEIGHBOURS
-                .max(self.neighbours)
-                .max(self.insertion_neighbours),
-        );
+        let nb = m.nearest_customers(RUIN_NEIGHBOURS.max(self.neighbours));
         let mut order: Vec<u32> = (1..=n as u32).collect();
         order.shuffle(rng);
         let mut ls = LocalSearch::new(&m, &nb, self.neighbours);
@@ -300,13 +284,7 @@ impl SisrRecreate {
                 self.sort_removed(&m, &mut removed, rng);
                 let mut blinker = Blinker::new(self.blink_rate, rng);
                 for &c in &removed {
-                    match self.insertion_neighbours {
-                        0 => cand.insert_cheapest(&m, c, &mut blinker, rng),
-                        k => {
-                            let near = &nb[c as usize - 1];
-                            cand.insert_near(&m, c, &near[..k.min(near.len())], &mut blinker, rng);
-                        }
-                    }
+                    cand.insert_cheapest(&m, c, &mut blinker, rng);
                 }
                 let accept = if temp > 0.0 {
                     let u = 1.0 - rng.random::<f64>();
