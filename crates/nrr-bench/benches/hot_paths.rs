@@ -3,7 +3,8 @@
 //! - `savings/uniform_{1000,4000,30000}`: the Clarke-Wright savings construction on generated
 //!   uniform instances (neighbour lists built beforehand, not timed);
 //! - `subgraphs_30k/*`: building the candidate SGs of a 30,000-customer savings solution
-//!   (sweep with the `nrr-heuristic` target of 200, sweep with the paper's 100, tour_knn);
+//!   (adjacency with the `nrr-heuristic` target of 200, sweep with 200 and with the paper's
+//!   100, tour_knn);
 //! - `recreate_sg100/*`: one recreate of a ~100-customer SG of X-n1001-k43 (SISR as configured
 //!   in `nrr-heuristic`, and best insertion as in `rr`);
 //! - `engine_iteration/*`: one full engine iteration of `nrr-heuristic` and `rr` on
@@ -20,7 +21,8 @@ use nrr_core::{
 };
 use nrr_data::{Distribution, GeneratorConfig, generate};
 use nrr_heuristics::{
-    BestInsertion, IterationBudget, Savings, SisrRecreate, SweepSubGraphs, TourKnn,
+    AdjacencySubGraphs, BestInsertion, IterationBudget, Savings, SisrRecreate, SweepSubGraphs,
+    TourKnn,
 };
 use rand::SeedableRng;
 use std::hint::black_box;
@@ -81,6 +83,10 @@ fn subgraphs(c: &mut Criterion) {
     let state = WorkingSolution::from_solution(problem.instance(), &solution);
     let mut group = configure(c, "subgraphs_30k");
     let builders: Vec<(&str, Box<dyn SubGraphBuilder>)> = vec![
+        (
+            "adjacency_200",
+            Box::new(AdjacencySubGraphs::default().with_target(NRR_HEURISTIC_SG_TARGET)),
+        ),
         (
             "sweep_disjoint_200",
             Box::new(SweepSubGraphs::default().with_target(NRR_HEURISTIC_SG_TARGET)),

@@ -93,6 +93,7 @@ mod tests {
     fn numbers_booleans_tables_and_bare_strings() {
         let mut c = Preset::NrrHeuristic.config();
         c.apply([
+            "search.subgraphs.kind=sweep",
             "search.subgraphs.target=150",
             "search.subgraphs.disjoint = false",
             "search.recreate.iterations={ fixed = 500 }",

@@ -20,10 +20,17 @@ pub enum Preset {
     /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
-    /// improved by a granular local search over the whole instance, disjoint sweep SGs
-    /// (200 customers; at least 16 tours up to 1/8 of the customers), random scores,
-    /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over the
-    /// run ([`NRR_HEURISTIC_RUN_COOLING`]).
+    /// improved by a granular local search over the whole instance, disjoint adjacency SGs
+    /// (tours grouped by the near-neighbour links between them, cut by the sweep's rule: 200
+    /// customers, at least 16 tours up to 1/8 of the customers), random scores, disjoint
+    /// selection (16), simulated annealing; the sub-solver's temperatures cool over the run
+    /// ([`NRR_HEURISTIC_RUN_COOLING`]).
+    ///
+    /// Adjacency SGs instead of the paper's sweep: where tours are long, a sweep SG is a run of
+    /// a few tours in the angular order of their centres, and many tours whose customers are
+    /// neighbours never share one. Belgium at FILO2's short-run times (seed 1, 2 threads): mean
+    /// gap 1.41 → 1.18 % (Leuven2 3.17 → 1.59 %); the 32 X instances with n ≥ 501 at
+    /// 30 s: 0.497 → 0.470 % (`docs/experiments/2026-12-16-adjacency-sgs.md`).
     ///
     /// Random scores measured best: the scorer only matters where an iteration has more SGs
     /// than the 16 it takes (here: large instances with short tours). At 60 s, 1 thread,
@@ -135,12 +142,12 @@ impl Preset {
                     ..savings
                 },
                 loop_of(
-                    SubGraphsConfig::Sweep(SweepSubGraphsParams {
+                    SubGraphsConfig::Adjacency(AdjacencySubGraphsParams {
                         target: NRR_HEURISTIC_SG_TARGET,
                         min_tours: NRR_HEURISTIC_SG_MIN_TOURS,
                         max_customers: Some(NRR_HEURISTIC_SG_MAX_CUSTOMERS),
                         max_share: NRR_HEURISTIC_SG_MAX_SHARE,
-                        ..SweepSubGraphsParams::default()
+                        ..AdjacencySubGraphsParams::default()
                     }),
                     ScorerConfig::Random,
                     SelectorConfig::Disjoint { max: 16 },

@@ -62,8 +62,8 @@ pub mod prelude {
     pub use nrr_data::{read_sol, read_vrp, write_sol};
     pub use nrr_heuristics::accept::{HillClimbing, SimulatedAnnealing, ThresholdAccepting};
     pub use nrr_heuristics::{
-        BestInsertion, Improved, PotentialScorer, RandomScorer, Savings, SisrRecreate, Sweep,
-        SweepSubGraphs, TourKnn,
+        AdjacencySubGraphs, BestInsertion, Improved, PotentialScorer, RandomScorer, Savings,
+        SisrRecreate, Sweep, SweepSubGraphs, TourKnn,
     };
     #[cfg(feature = "neural")]
     pub use nrr_neural::{Backend, NsfScorer, PomoModel, PomoRecreate};
