@@ -21,8 +21,8 @@ use std::collections::BinaryHeap;
 /// Unlike the sweep, whose SGs are runs of tours in the angular order of their centres, the
 /// SGs change shape from one call to the next and follow interleaved tours, e.g. long tours
 /// from a depot at the edge of the customers. A call makes one pass over the customers and
-/// sorts their links (`O(n · links · log(n · links))`: at most 300,000 pairs at 30,000 customers), then
-/// grows the SGs in `O(L log L)` for the `L` distinct tour pairs.
+/// sorts their links (`O(n · links · log(n · links))`: at most 300,000 pairs at 30,000
+/// customers), then grows the SGs in `O(L log L)` for the `L` distinct tour pairs.
 ///
 /// ```
 /// use nrr_heuristics::AdjacencySubGraphs;
