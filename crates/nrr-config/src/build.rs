@@ -167,31 +167,25 @@ fn sweep(p: &SweepParams) -> h::Sweep {
 
 fn build_subgraphs(c: &SubGraphsConfig) -> Box<dyn SubGraphBuilder + 'static> {
     match c {
-        SubGraphsConfig::Sweep(p) => {
-            let b = h::SweepSubGraphs::default()
+        SubGraphsConfig::Sweep(p) => Box::new(
+            h::SweepSubGraphs::default()
                 .with_target(p.target)
                 .with_tolerance(p.tolerance)
                 .with_disjoint(p.disjoint)
                 .with_starts(p.starts)
                 .with_min_tours(p.min_tours)
-                .with_max_share(p.max_share);
-            Box::new(match p.max_customers {
-                Some(m) => b.with_max_customers(m),
-                None => b,
-            })
-        }
-        SubGraphsConfig::Adjacency(p) => {
-            let b = h::AdjacencySubGraphs::default()
+                .with_max_share(p.max_share)
+                .with_max_customers(p.max_customers.unwrap_or(usize::MAX)),
+        ),
+        SubGraphsConfig::Adjacency(p) => Box::new(
+            h::AdjacencySubGraphs::default()
                 .with_target(p.target)
                 .with_tolerance(p.tolerance)
                 .with_min_tours(p.min_tours)
                 .with_max_share(p.max_share)
-                .with_links(p.links);
-            Box::new(match p.max_customers {
-                Some(m) => b.with_max_customers(m),
-                None => b,
-            })
-        }
+                .with_max_customers(p.max_customers.unwrap_or(usize::MAX))
+                .with_links(p.links),
+        ),
         SubGraphsConfig::TourKnn(p) => Box::new(h::TourKnn::default().with_k(p.k)),
         SubGraphsConfig::AddNn(p) => Box::new(h::AddNn::default().with_target(p.target).with_rule(
             match p.rule {

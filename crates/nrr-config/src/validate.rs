@@ -14,6 +14,24 @@ fn invalid(key: String, message: String) -> ConfigError {
 }
 
 impl Check<'_> {
+    /// The keys of the SG closing rule shared by the sweep and adjacency SGs.
+    fn closing_rule(
+        &self,
+        target: usize,
+        tolerance: f64,
+        min_tours: usize,
+        max_customers: Option<usize>,
+        max_share: f64,
+    ) -> Result<(), ConfigError> {
+        self.at_least("target", target as u64, 1)?;
+        self.range("tolerance", tolerance, 0.0, 1.0)?;
+        self.at_least("min_tours", min_tours as u64, 1)?;
+        if let Some(m) = max_customers {
+            self.at_least("max_customers", m as u64, 1)?;
+        }
+        self.range("max_share", max_share, 0.0, 1.0)
+    }
+
     fn key(&self, name: &str) -> String {
         format!("{}.{name}", self.prefix)
     }
@@ -100,23 +118,23 @@ fn validate_search(s: &SearchConfig) -> Result<(), ConfigError> {
     };
     match &s.subgraphs {
         SubGraphsConfig::Sweep(p) => {
-            c.at_least("target", p.target as u64, 1)?;
-            c.range("tolerance", p.tolerance, 0.0, 1.0)?;
+            c.closing_rule(
+                p.target,
+                p.tolerance,
+                p.min_tours,
+                p.max_customers,
+                p.max_share,
+            )?;
             c.at_least("starts", p.starts as u64, 1)?;
-            c.at_least("min_tours", p.min_tours as u64, 1)?;
-            if let Some(m) = p.max_customers {
-                c.at_least("max_customers", m as u64, 1)?;
-            }
-            c.range("max_share", p.max_share, 0.0, 1.0)?;
         }
         SubGraphsConfig::Adjacency(p) => {
-            c.at_least("target", p.target as u64, 1)?;
-            c.range("tolerance", p.tolerance, 0.0, 1.0)?;
-            c.at_least("min_tours", p.min_tours as u64, 1)?;
-            if let Some(m) = p.max_customers {
-                c.at_least("max_customers", m as u64, 1)?;
-            }
-            c.range("max_share", p.max_share, 0.0, 1.0)?;
+            c.closing_rule(
+                p.target,
+                p.tolerance,
+                p.min_tours,
+                p.max_customers,
+                p.max_share,
+            )?;
             c.at_least("links", p.links as u64, 1)?;
         }
         SubGraphsConfig::TourKnn(_) => {}

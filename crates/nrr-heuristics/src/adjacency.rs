@@ -156,17 +156,12 @@ impl SubGraphBuilder for AdjacencySubGraphs {
         let mut size = 0usize;
         loop {
             // The unplaced tour with the most links into the open SG, else a fresh start.
-            let mut next = None;
-            while let Some((w, _, x)) = frontier.pop() {
-                if !placed[x] && w == weight[x] {
-                    next = Some(x);
-                    break;
-                }
-            }
-            let next = match next.or_else(|| starts.find(|&x| !placed[x])) {
-                Some(x) => x,
-                None => break,
-            };
+            // Heap entries of placed tours, or with a weight that has grown since, are stale.
+            let next = std::iter::from_fn(|| frontier.pop())
+                .find(|&(w, _, x)| !placed[x] && w == weight[x])
+                .map(|(_, _, x)| x)
+                .or_else(|| starts.find(|&x| !placed[x]));
+            let Some(next) = next else { break };
             if rule.closes_before(current.len(), size, sizes[next]) {
                 groups.push(std::mem::take(&mut current));
                 size = 0;
