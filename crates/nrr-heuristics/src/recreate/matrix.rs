@@ -7,6 +7,9 @@ use nrr_core::Instance;
 /// Meant for sub-instances of a few hundred nodes, where looking distances up beats computing
 /// them on the fly. Entries are exactly [`Instance::dist`] (rounded per edge for
 /// `RoundedEuclidean`), so costs summed from the matrix match [`nrr_core::Solution::cost`].
+/// They are kept in single precision when that is exact (every distance an integer below
+/// 2²⁴, as with CVRPLIB's rounded metric): half the memory, and the insertion scans of large
+/// sub-instances wait less for it.
 ///
 /// ```
 /// use nalgebra::Point2;
@@ -29,23 +32,55 @@ use nrr_core::Instance;
 #[derive(Debug, Clone, PartialEq)]
 pub struct DistanceMatrix {
     nodes: usize,
-    dist: Vec<f64>,
+    dist: Entries,
     demands: Vec<u32>,
     capacity: u32,
+}
+
+/// The entries of a [`DistanceMatrix`], row by row.
+#[derive(Debug, Clone, PartialEq)]
+enum Entries {
+    /// Every entry is exactly representable in single precision.
+    Single(Vec<f32>),
+    Double(Vec<f64>),
+}
+
+/// One row of a [`DistanceMatrix`] in the precision it is stored in.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum Row<'a> {
+    Single(&'a [f32]),
+    Double(&'a [f64]),
+}
+
+/// Fills a symmetric `nodes × nodes` matrix with `dist(i, j)` converted by `entry`, or
+/// returns `None` as soon as `entry` refuses one.
+fn symmetric<T: Copy + Default>(
+    nodes: usize,
+    dist: impl Fn(u32, u32) -> f64,
+    entry: impl Fn(f64) -> Option<T>,
+) -> Option<Vec<T>> {
+    let mut out = vec![T::default(); nodes * nodes];
+    for i in 0..nodes {
+        for j in 0..i {
+            let d = entry(dist(i as u32, j as u32))?;
+            out[i * nodes + j] = d;
+            out[j * nodes + i] = d;
+        }
+    }
+    Some(out)
 }
 
 impl DistanceMatrix {
     /// Builds the matrix of `inst` (`O(n²)` time and memory).
     pub fn new(inst: &Instance) -> Self {
         let nodes = inst.num_nodes();
-        let mut dist = vec![0.0; nodes * nodes];
-        for i in 0..nodes {
-            for j in 0..i {
-                let d = inst.dist(i as u32, j as u32);
-                dist[i * nodes + j] = d;
-                dist[j * nodes + i] = d;
-            }
-        }
+        let dist = |i, j| inst.dist(i, j);
+        let single =
+            |d: f64| (d.fract() == 0.0 && (0.0..16_777_216.0).contains(&d)).then_some(d as f32);
+        let dist = match symmetric(nodes, dist, single) {
+            Some(entries) => Entries::Single(entries),
+            None => Entries::Double(symmetric(nodes, dist, Some).expect("every f64 is taken")),
+        };
         Self {
             nodes,
             dist,
@@ -67,14 +102,21 @@ impl DistanceMatrix {
     /// Distance between nodes `i` and `j` (`0` is the depot).
     #[inline]
     pub fn get(&self, i: u32, j: u32) -> f64 {
-        self.dist[i as usize * self.nodes + j as usize]
+        let at = i as usize * self.nodes + j as usize;
+        match &self.dist {
+            Entries::Single(d) => f64::from(d[at]),
+            Entries::Double(d) => d[at],
+        }
     }
 
     /// The distances from node `i` to every node.
     #[inline]
-    pub fn row(&self, i: u32) -> &[f64] {
-        let start = i as usize * self.nodes;
-        &self.dist[start..start + self.nodes]
+    pub(crate) fn row(&self, i: u32) -> Row<'_> {
+        let rows = i as usize * self.nodes..(i as usize + 1) * self.nodes;
+        match &self.dist {
+            Entries::Single(d) => Row::Single(&d[rows]),
+            Entries::Double(d) => Row::Double(&d[rows]),
+        }
     }
 
     /// Demand of a node (0 for the depot).
@@ -100,7 +142,10 @@ impl DistanceMatrix {
 
     /// The largest distance in the matrix (a scale for tolerances).
     pub fn max_dist(&self) -> f64 {
-        self.dist.iter().copied().fold(0.0, f64::max)
+        match &self.dist {
+            Entries::Single(d) => d.iter().copied().fold(0.0, f32::max).into(),
+            Entries::Double(d) => d.iter().copied().fold(0.0, f64::max),
+        }
     }
 
     /// For every customer `c`, its `k` nearest other customers, closest first (ties by id);
@@ -111,11 +156,9 @@ impl DistanceMatrix {
         let mut out = Vec::with_capacity(n);
         let mut all: Vec<u32> = Vec::with_capacity(n);
         for c in 1..=n as u32 {
-            let row = self.row(c);
             all.clear();
             all.extend((1..=n as u32).filter(|&o| o != c));
-            let cmp =
-                |a: &u32, b: &u32| row[*a as usize].total_cmp(&row[*b as usize]).then(a.cmp(b));
+            let cmp = |a: &u32, b: &u32| self.get(c, *a).total_cmp(&self.get(c, *b)).then(a.cmp(b));
             if k < all.len() && k > 0 {
                 all.select_nth_unstable_by(k - 1, cmp);
                 all.truncate(k);
@@ -214,5 +257,46 @@ impl Distances for InstanceDistances<'_> {
     }
     fn scale(&self) -> f64 {
         self.scale
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::Metric;
+
+    fn instance(metric: Metric, scale: f64) -> Instance {
+        let coords = (0..30u32)
+            .map(|i| {
+                Point2::new(
+                    f64::from(i * 7 % 13) * scale,
+                    f64::from(i * 11 % 17) * scale,
+                )
+            })
+            .collect();
+        let mut demands = vec![1; 30];
+        demands[0] = 0;
+        Instance::new("m", coords, demands, 10, metric).unwrap()
+    }
+
+    #[test]
+    fn entries_are_single_only_where_that_is_exact() {
+        for (metric, scale, single) in [
+            (Metric::RoundedEuclidean, 1000.0, true),
+            // Distances beyond 2^24 do not fit a single's mantissa.
+            (Metric::RoundedEuclidean, 2e6, false),
+            (Metric::Euclidean, 0.01, false),
+        ] {
+            let name = format!("{metric:?} x{scale}");
+            let inst = instance(metric, scale);
+            let m = DistanceMatrix::new(&inst);
+            assert_eq!(matches!(m.dist, Entries::Single(_)), single, "{name}");
+            for i in 0..30 {
+                for j in 0..30 {
+                    assert_eq!(m.get(i, j), inst.dist(i, j));
+                }
+            }
+        }
     }
 }

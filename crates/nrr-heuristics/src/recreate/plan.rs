@@ -1,7 +1,7 @@
 //! The working solution of the recreate heuristics: routes over a [`DistanceMatrix`] with
 //! their loads, the route of every customer and the total cost, plus cheapest insertion.
 
-use super::matrix::{DistanceMatrix, Distances};
+use super::matrix::{DistanceMatrix, Distances, Row};
 use nrr_core::{Solution, SolverRng};
 use rand::Rng;
 
@@ -185,9 +185,23 @@ impl Plan {
         blinker: &mut Blinker,
         rng: &mut SolverRng,
     ) -> Option<(usize, usize, f64)> {
+        match m.row(c) {
+            Row::Single(dc) => self.best_insertion_in(m, c, dc, blinker, rng),
+            Row::Double(dc) => self.best_insertion_in(m, c, dc, blinker, rng),
+        }
+    }
+
+    /// [`Plan::best_insertion`] with `c`'s distance row `dc`.
+    fn best_insertion_in<T: Copy + Into<f64>>(
+        &self,
+        m: &DistanceMatrix,
+        c: u32,
+        dc: &[T],
+        blinker: &mut Blinker,
+        rng: &mut SolverRng,
+    ) -> Option<(usize, usize, f64)> {
         let demand = m.demand(c);
         let cap = m.capacity();
-        let dc = m.row(c);
         let mut best: Option<(usize, usize, f64)> = None;
         let mut best_delta = f64::INFINITY;
         for (r, route) in self.routes.iter().enumerate() {
@@ -228,19 +242,23 @@ impl Plan {
 
 /// The cheapest position to insert the customer whose distance row is `dc` into `route`.
 #[inline]
-fn cheapest_position(dc: &[f64], route: &[u32], edges: &[f64]) -> Option<(usize, f64)> {
+fn cheapest_position<T: Copy + Into<f64>>(
+    dc: &[T],
+    route: &[u32],
+    edges: &[f64],
+) -> Option<(usize, f64)> {
     let mut best = (0, f64::INFINITY);
-    let mut d_prev = dc[0];
+    let mut d_prev = dc[0].into();
     let edges = &edges[..route.len() + 1];
     for (pos, &next) in route.iter().enumerate() {
-        let d_next = dc[next as usize];
+        let d_next = dc[next as usize].into();
         let delta = d_prev + d_next - edges[pos];
         if delta < best.1 {
             best = (pos, delta);
         }
         d_prev = d_next;
     }
-    let delta = d_prev + dc[0] - edges[route.len()];
+    let delta = d_prev + dc[0].into() - edges[route.len()];
     if delta < best.1 {
         best = (route.len(), delta);
     }
@@ -248,8 +266,8 @@ fn cheapest_position(dc: &[f64], route: &[u32], edges: &[f64]) -> Option<(usize,
 }
 
 /// [`cheapest_position`] with each position skipped by the blinker.
-fn cheapest_position_blinking(
-    dc: &[f64],
+fn cheapest_position_blinking<T: Copy + Into<f64>>(
+    dc: &[T],
     route: &[u32],
     edges: &[f64],
     blinker: &mut Blinker,
@@ -259,7 +277,7 @@ fn cheapest_position_blinking(
     let mut prev = 0u32;
     for (pos, &next) in route.iter().chain(std::iter::once(&0)).enumerate() {
         if !blinker.blink(rng) {
-            let delta = dc[prev as usize] + dc[next as usize] - edges[pos];
+            let delta = dc[prev as usize].into() + dc[next as usize].into() - edges[pos];
             if delta < best.1 {
                 best = (pos, delta);
             }
