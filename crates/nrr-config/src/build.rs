@@ -130,13 +130,26 @@ impl SolverConfig {
 }
 
 fn build_init(init: &InitConfig) -> Box<dyn InitialSolution + 'static> {
-    let Some(ls) = &init.local_search else {
-        return construction(&init.construction);
+    let search =
+        |ls: &LocalSearchParams| h::GranularSearch::default().with_neighbours(ls.neighbours);
+    let built = match &init.local_search {
+        Some(ls) => {
+            Box::new(h::Improved::new(construction(&init.construction)).with_search(search(ls)))
+        }
+        None => construction(&init.construction),
     };
-    let search = h::GranularSearch::default().with_neighbours(ls.neighbours);
-    match &init.construction {
-        Construction::Savings(p) => Box::new(h::Improved::new(savings(p)).with_search(search)),
-        Construction::Sweep(p) => Box::new(h::Improved::new(sweep(p)).with_search(search)),
+    match &init.fewer_routes {
+        Some(f) => Box::new(
+            h::FewerRoutes::new(built)
+                .with_search(search(
+                    init.local_search
+                        .as_ref()
+                        .unwrap_or(&LocalSearchParams::default()),
+                ))
+                .with_steps_per_customer(f.steps_per_customer)
+                .with_max_increase(f.max_increase),
+        ),
+        None => built,
     }
 }
 

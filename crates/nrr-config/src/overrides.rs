@@ -130,6 +130,12 @@ mod tests {
         assert_eq!(p.half_life, PotentialParams::default().half_life);
         c.set("init.local_search.neighbours", "10").unwrap();
         assert_eq!(c.init.local_search.as_ref().unwrap().neighbours, 10);
+        // An absent optional section is created by setting one of its keys.
+        assert!(c.init.fewer_routes.is_none());
+        c.set("init.fewer_routes.max_increase", "0.01").unwrap();
+        let f = c.init.fewer_routes.as_ref().unwrap();
+        assert_eq!((f.max_increase, f.steps_per_customer), (0.01, 20.0));
+        assert!(c.set("init.fewer_routes.max_increase", "-1").is_err());
     }
 
     #[test]

@@ -66,8 +66,9 @@ pub const NRR_HEURISTIC_SG_TARGET: usize = 200;
 pub const NRR_HEURISTIC_SG_MIN_TOURS: usize = 16;
 
 /// Largest SG of `nrr-heuristic` that the tour minimum may build, in customers: the sub-solver's
-/// distance matrix of a 4,000-customer SG takes 128 MB (one per thread at a time), so tours of
-/// thousands of customers cannot make it grow without bound. No instance measured here reaches
+/// distance matrix of a 4,000-customer SG takes 64 MB (128 MB where distances are not integers;
+/// one per thread at a time), so tours of thousands of customers cannot make it grow without
+/// bound. No instance measured here reaches
 /// it (Flanders2's 16-tour SGs hold ~1,900 customers).
 pub const NRR_HEURISTIC_SG_MAX_CUSTOMERS: usize = 4000;
 
@@ -120,7 +121,7 @@ impl Preset {
             Preset::Savings => SolverConfig::construction(savings),
             Preset::Sweep => SolverConfig::construction(InitConfig {
                 construction: Construction::Sweep(SweepParams::default()),
-                local_search: None,
+                ..InitConfig::default()
             }),
             Preset::Rr => SolverConfig::with_search(
                 savings,

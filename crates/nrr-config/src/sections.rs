@@ -18,6 +18,10 @@ pub struct InitConfig {
     /// (`Improved`); none when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub local_search: Option<LocalSearchParams>,
+    /// Routes removed by ejection chains after that, down to the bound the total demand sets,
+    /// while the cost falls (`FewerRoutes`); none when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fewer_routes: Option<FewerRoutesParams>,
 }
 
 impl Default for InitConfig {
@@ -25,6 +29,28 @@ impl Default for InitConfig {
         Self {
             construction: Construction::Savings(SavingsParams::default()),
             local_search: None,
+            fewer_routes: None,
+        }
+    }
+}
+
+/// Parameters of the route reduction of the initial solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+#[non_exhaustive]
+pub struct FewerRoutesParams {
+    /// Placements (insertions and ejections) per customer allowed for each route removed.
+    pub steps_per_customer: f64,
+    /// A route fewer is kept if the locally optimised solution costs at most this fraction
+    /// more than before (0: only if cheaper).
+    pub max_increase: f64,
+}
+
+impl Default for FewerRoutesParams {
+    fn default() -> Self {
+        Self {
+            steps_per_customer: 20.0,
+            max_increase: 0.0,
         }
     }
 }

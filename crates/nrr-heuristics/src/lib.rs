@@ -7,6 +7,8 @@
 pub mod accept;
 pub mod adjacency;
 pub use adjacency::AdjacencySubGraphs;
+pub mod fleet;
+pub use fleet::FewerRoutes;
 pub mod granular;
 pub use granular::{GranularSearch, Improved};
 pub mod recreate;

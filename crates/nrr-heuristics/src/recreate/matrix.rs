@@ -7,9 +7,10 @@ use nrr_core::Instance;
 /// Meant for sub-instances of a few hundred nodes, where looking distances up beats computing
 /// them on the fly. Entries are exactly [`Instance::dist`] (rounded per edge for
 /// `RoundedEuclidean`), so costs summed from the matrix match [`nrr_core::Solution::cost`].
-/// They are kept in single precision when that is exact (every distance an integer below
-/// 2²⁴, as with CVRPLIB's rounded metric): half the memory, and the insertion scans of large
-/// sub-instances wait less for it.
+/// They are kept in the narrowest type that holds them exactly: `u16` when every distance is
+/// an integer up to 65,535 (CVRPLIB's rounded metric on its usual grids), `f32` for integers
+/// below 2²⁴, `f64` otherwise. A quarter or half of the memory, so that the insertion scans of
+/// large sub-instances wait less for it.
 ///
 /// ```
 /// use nalgebra::Point2;
@@ -40,6 +41,8 @@ pub struct DistanceMatrix {
 /// The entries of a [`DistanceMatrix`], row by row.
 #[derive(Debug, Clone, PartialEq)]
 enum Entries {
+    /// Every entry is an integer up to `u16::MAX`.
+    Short(Vec<u16>),
     /// Every entry is exactly representable in single precision.
     Single(Vec<f32>),
     Double(Vec<f64>),
@@ -48,6 +51,7 @@ enum Entries {
 /// One row of a [`DistanceMatrix`] in the precision it is stored in.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum Row<'a> {
+    Short(&'a [u16]),
     Single(&'a [f32]),
     Double(&'a [f64]),
 }
@@ -75,11 +79,15 @@ impl DistanceMatrix {
     pub fn new(inst: &Instance) -> Self {
         let nodes = inst.num_nodes();
         let dist = |i, j| inst.dist(i, j);
-        let single =
-            |d: f64| (d.fract() == 0.0 && (0.0..16_777_216.0).contains(&d)).then_some(d as f32);
-        let dist = match symmetric(nodes, dist, single) {
-            Some(entries) => Entries::Single(entries),
-            None => Entries::Double(symmetric(nodes, dist, Some).expect("every f64 is taken")),
+        let integer = |d: f64, max: f64| d.fract() == 0.0 && (0.0..=max).contains(&d);
+        let short = |d: f64| integer(d, f64::from(u16::MAX)).then_some(d as u16);
+        let single = |d: f64| integer(d, 16_777_215.0).then_some(d as f32);
+        let dist = if let Some(entries) = symmetric(nodes, dist, short) {
+            Entries::Short(entries)
+        } else if let Some(entries) = symmetric(nodes, dist, single) {
+            Entries::Single(entries)
+        } else {
+            Entries::Double(symmetric(nodes, dist, Some).expect("every f64 is taken"))
         };
         Self {
             nodes,
@@ -104,6 +112,7 @@ impl DistanceMatrix {
     pub fn get(&self, i: u32, j: u32) -> f64 {
         let at = i as usize * self.nodes + j as usize;
         match &self.dist {
+            Entries::Short(d) => f64::from(d[at]),
             Entries::Single(d) => f64::from(d[at]),
             Entries::Double(d) => d[at],
         }
@@ -114,6 +123,7 @@ impl DistanceMatrix {
     pub(crate) fn row(&self, i: u32) -> Row<'_> {
         let rows = i as usize * self.nodes..(i as usize + 1) * self.nodes;
         match &self.dist {
+            Entries::Short(d) => Row::Short(&d[rows]),
             Entries::Single(d) => Row::Single(&d[rows]),
             Entries::Double(d) => Row::Double(&d[rows]),
         }
@@ -143,6 +153,7 @@ impl DistanceMatrix {
     /// The largest distance in the matrix (a scale for tolerances).
     pub fn max_dist(&self) -> f64 {
         match &self.dist {
+            Entries::Short(d) => d.iter().copied().max().unwrap_or(0).into(),
             Entries::Single(d) => d.iter().copied().fold(0.0, f32::max).into(),
             Entries::Double(d) => d.iter().copied().fold(0.0, f64::max),
         }
@@ -281,17 +292,23 @@ mod tests {
     }
 
     #[test]
-    fn entries_are_single_only_where_that_is_exact() {
-        for (metric, scale, single) in [
-            (Metric::RoundedEuclidean, 1000.0, true),
+    fn entries_take_the_narrowest_exact_type() {
+        for (metric, scale, kind) in [
+            (Metric::RoundedEuclidean, 100.0, "short"),
+            (Metric::RoundedEuclidean, 10_000.0, "single"),
             // Distances beyond 2^24 do not fit a single's mantissa.
-            (Metric::RoundedEuclidean, 2e6, false),
-            (Metric::Euclidean, 0.01, false),
+            (Metric::RoundedEuclidean, 2e6, "double"),
+            (Metric::Euclidean, 0.01, "double"),
         ] {
             let name = format!("{metric:?} x{scale}");
             let inst = instance(metric, scale);
             let m = DistanceMatrix::new(&inst);
-            assert_eq!(matches!(m.dist, Entries::Single(_)), single, "{name}");
+            let stored = match m.dist {
+                Entries::Short(_) => "short",
+                Entries::Single(_) => "single",
+                Entries::Double(_) => "double",
+            };
+            assert_eq!(stored, kind, "{name}");
             for i in 0..30 {
                 for j in 0..30 {
                     assert_eq!(m.get(i, j), inst.dist(i, j));

@@ -26,7 +26,7 @@ pub use polish::LocalSearchPolish;
 pub use subsolver::{IterationBudget, SisrRecreate};
 
 pub(crate) use local_search::LocalSearch;
-pub(crate) use matrix::InstanceDistances;
+pub(crate) use matrix::{Distances, InstanceDistances};
 pub(crate) use plan::Plan;
 
 use nrr_core::{Solution, SolverRng, SubProblem};

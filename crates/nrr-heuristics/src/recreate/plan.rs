@@ -186,6 +186,7 @@ impl Plan {
         rng: &mut SolverRng,
     ) -> Option<(usize, usize, f64)> {
         match m.row(c) {
+            Row::Short(dc) => self.best_insertion_in(m, c, dc, blinker, rng),
             Row::Single(dc) => self.best_insertion_in(m, c, dc, blinker, rng),
             Row::Double(dc) => self.best_insertion_in(m, c, dc, blinker, rng),
         }
