@@ -202,9 +202,7 @@ impl<'a> Chains<'a> {
         self.loads[r0] = 0;
         for _ in 0..steps {
             let Some(v) = pool.pop() else {
-                // Ejections may have emptied routes too.
-                self.routes.retain(|r| !r.is_empty());
-                return Some(Solution::new(self.routes));
+                break;
             };
             self.collect_candidates(v);
             if let Some((r, pos, _)) = self.cheapest_feasible(v) {
@@ -225,7 +223,11 @@ impl<'a> Chains<'a> {
                 None => pool.insert(0, v),
             }
         }
-        None
+        pool.is_empty().then(|| {
+            // Ejections may have emptied routes too.
+            self.routes.retain(|r| !r.is_empty());
+            Solution::new(self.routes)
+        })
     }
 
     /// The distinct routes of `v`'s nearest neighbours, into `self.candidates`.
