@@ -110,14 +110,11 @@ fn validate_init(init: &InitConfig) -> Result<(), ConfigError> {
         .at_least("neighbours", ls.neighbours as u64, 1)?;
     }
     if let Some(f) = &init.fewer_routes {
-        Check {
+        let c = Check {
             prefix: "init.fewer_routes",
-        }
-        .non_negative("steps_per_customer", f.steps_per_customer)?;
-        Check {
-            prefix: "init.fewer_routes",
-        }
-        .non_negative("max_increase", f.max_increase)?;
+        };
+        c.non_negative("steps_per_customer", f.steps_per_customer)?;
+        c.non_negative("max_increase", f.max_increase)?;
     }
     Ok(())
 }

@@ -16,7 +16,7 @@
 
 use crate::GranularSearch;
 use crate::recreate::{Distances, InstanceDistances};
-use nrr_core::{InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError};
+use nrr_core::{InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError, route_load};
 use rand::seq::SliceRandom;
 
 /// Marks a customer that is in the pool, on no route.
@@ -145,16 +145,11 @@ fn remove_a_route(
 ) -> Option<Solution> {
     let inst = problem.instance();
     let mut by_load: Vec<usize> = (0..solution.routes().len()).collect();
-    by_load.sort_by_key(|&r| (load(inst, &solution.routes()[r]), r));
+    by_load.sort_by_key(|&r| (route_load(inst, &solution.routes()[r]), r));
     by_load
         .into_iter()
         .take(ROUTES_TRIED)
         .find_map(|r| Chains::new(problem, solution).empty_route(r, steps, rng))
-}
-
-/// Total demand of a route.
-fn load(inst: &nrr_core::Instance, route: &[NodeId]) -> u32 {
-    route.iter().map(|&c| inst.demand(c)).sum()
 }
 
 /// Routes under an ejection-chain elimination.
@@ -184,7 +179,12 @@ impl<'a> Chains<'a> {
             problem,
             d: InstanceDistances::new(inst),
             routes: solution.routes().to_vec(),
-            loads: solution.routes().iter().map(|r| load(inst, r)).collect(),
+            // A feasible route's load is at most the (u32) capacity.
+            loads: solution
+                .routes()
+                .iter()
+                .map(|r| route_load(inst, r) as u32)
+                .collect(),
             route_of,
             failures: vec![0; inst.num_nodes()],
             candidates: Vec::with_capacity(CANDIDATE_NEIGHBOURS),
