@@ -132,11 +132,18 @@ impl SolverConfig {
 fn build_init(init: &InitConfig) -> Box<dyn InitialSolution + 'static> {
     let search =
         |ls: &LocalSearchParams| h::GranularSearch::default().with_neighbours(ls.neighbours);
-    let built = match &init.local_search {
-        Some(ls) => {
-            Box::new(h::Improved::new(construction(&init.construction)).with_search(search(ls)))
+    let improved = |c: &Construction| -> Box<dyn InitialSolution + 'static> {
+        match &init.local_search {
+            Some(ls) => Box::new(h::Improved::new(construction(c)).with_search(search(ls))),
+            None => construction(c),
         }
-        None => construction(&init.construction),
+    };
+    let built = match &init.alternative {
+        Some(a) => Box::new(
+            h::Alternative::new(improved(&init.construction), improved(&a.construction))
+                .with_within(a.within),
+        ),
+        None => improved(&init.construction),
     };
     match &init.fewer_routes {
         Some(f) => Box::new(
@@ -276,6 +283,7 @@ fn build_recreate(
                 })
                 .with_avg_removed(p.avg_removed)
                 .with_max_string_len(p.max_string_len)
+                .with_string_share(p.string_share)
                 .with_split_rate(p.split_rate)
                 .with_split_depth(p.split_depth)
                 .with_blink_rate(p.blink_rate)
@@ -368,6 +376,7 @@ mod tests {
             .with_iterations(h::IterationBudget::PerCustomer(per))
             .with_avg_removed(sisr.avg_removed)
             .with_max_string_len(sisr.max_string_len)
+            .with_string_share(sisr.string_share)
             .with_split_rate(sisr.split_rate)
             .with_split_depth(sisr.split_depth)
             .with_blink_rate(sisr.blink_rate)

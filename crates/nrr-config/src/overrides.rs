@@ -136,6 +136,13 @@ mod tests {
         let f = c.init.fewer_routes.as_ref().unwrap();
         assert_eq!((f.max_increase, f.steps_per_customer), (0.01, 20.0));
         assert!(c.set("init.fewer_routes.max_increase", "-1").is_err());
+        c.set("init.alternative.within", "0.2").unwrap();
+        let a = c.init.alternative.as_ref().unwrap();
+        assert!(matches!(a.construction, Construction::Sweep(_)) && a.within == 0.2);
+        c.set("init.alternative.construction.kind", "savings")
+            .unwrap();
+        assert!(c.set("init.alternative.construction.lambda", "-1").is_err());
+        assert!(c.set("init.alternative.within", "-0.1").is_err());
     }
 
     #[test]

@@ -20,11 +20,13 @@ pub enum Preset {
     /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
-    /// improved by a granular local search over the whole instance, disjoint adjacency SGs
+    /// improved by a granular local search over the whole instance, or the sweep's improved the
+    /// same way where it costs at most 15 % more ([`NRR_HEURISTIC_SWEEP_WITHIN`]), disjoint adjacency SGs
     /// (tours grouped by the near-neighbour links between them, cut by the sweep's rule: 200
     /// customers, at least 16 tours up to 1/8 of the customers), random scores, disjoint
     /// selection (16), simulated annealing; the sub-solver's temperatures cool over the run
-    /// ([`NRR_HEURISTIC_RUN_COOLING`]).
+    /// ([`NRR_HEURISTIC_RUN_COOLING`]) and its ruins grow on long tours
+    /// ([`NRR_HEURISTIC_STRING_SHARE`]).
     ///
     /// Adjacency SGs instead of the paper's sweep: where tours are long, a sweep SG is a run of
     /// a few tours in the angular order of their centres, and many tours whose customers are
@@ -90,6 +92,24 @@ pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
 /// (`docs/experiments/2026-12-16-run-cooling.md`).
 pub const NRR_HEURISTIC_RUN_COOLING: f64 = 0.1;
 
+/// How much costlier than savings (both improved by the granular local search) the sweep's
+/// start of `nrr-heuristic` may be and still be kept. The SG search keeps the shape of its start;
+/// where the sweep's petals are nearly as cheap as savings' compact tours, they end far better.
+/// At 60 s, seed 1, 2 threads, the sweep start against savings (cost ratio of the starts in
+/// brackets): Leuven2 1.31 % (3 seeds) vs 2.41 % (1.016), Ghent2 2.45 vs 2.75 (1.023), Brussels2
+/// 2.08 vs 3.26 (1.114), Leuven1 0.25 vs 0.42 (1.130), Antwerp2 1.26 vs 1.34 (1.139); Antwerp1
+/// 0.36 vs 0.32 (1.156), Ghent1 0.43 vs 0.39 (1.172), Flanders2 5.64 vs 3.65 (1.176). Brussels1
+/// (1.20) and Flanders1 (1.23) keep savings. All 32 X instances with n ≥ 501 (ratios 0.99–1.13)
+/// take the sweep: 30 s mean gap 0.470 → 0.467 % (`docs/experiments/2026-12-16-petal-starts.md`).
+pub const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
+
+/// Ruins of `nrr-heuristic`'s sub-solver that grow with long tours: the SISR string length and
+/// mean ruin size (10 and 10) are scaled up to a quarter of the SG's mean tour length (no change
+/// on tours of up to 40 customers, e.g. every X instance). At 60 s, seed 1, with the sweep start:
+/// Leuven2 1.41 → 1.01 %, Ghent2 2.45 → 2.28, Antwerp2 1.26 → 1.07, Brussels2 2.08 → 2.15; Flanders2
+/// (savings start) 3.65 → 3.36 %. Fixed strings of 20 / 30 on Leuven2: 1.94 / 2.32 % (10: 2.33).
+pub const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
+
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
 
@@ -140,6 +160,10 @@ impl Preset {
             Preset::NrrHeuristic => SolverConfig::with_search(
                 InitConfig {
                     local_search: Some(LocalSearchParams::default()),
+                    alternative: Some(AlternativeParams {
+                        construction: Construction::Sweep(SweepParams::default()),
+                        within: NRR_HEURISTIC_SWEEP_WITHIN,
+                    }),
                     ..savings
                 },
                 loop_of(
@@ -155,6 +179,7 @@ impl Preset {
                     RecreateConfig::Sisr(SisrParams {
                         iterations: Iterations::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
                         run_cooling: NRR_HEURISTIC_RUN_COOLING,
+                        string_share: NRR_HEURISTIC_STRING_SHARE,
                         ..SisrParams::default()
                     }),
                 ),

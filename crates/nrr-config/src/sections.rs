@@ -18,6 +18,10 @@ pub struct InitConfig {
     /// (`Improved`); none when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub local_search: Option<LocalSearchParams>,
+    /// A second construction, improved by the same local search, whose solution is kept
+    /// instead where it costs at most `within` more (`Alternative`); none when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub alternative: Option<AlternativeParams>,
     /// Routes removed by ejection chains after that, down to the bound the total demand sets,
     /// while the cost falls (`FewerRoutes`); none when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -29,7 +33,29 @@ impl Default for InitConfig {
         Self {
             construction: Construction::Savings(SavingsParams::default()),
             local_search: None,
+            alternative: None,
             fewer_routes: None,
+        }
+    }
+}
+
+/// Parameters of the alternative initial solution.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+#[non_exhaustive]
+pub struct AlternativeParams {
+    /// The alternative construction heuristic (default: the sweep).
+    pub construction: Construction,
+    /// Its solution is kept while it costs at most this fraction more than the first
+    /// construction's (0: only if no costlier).
+    pub within: f64,
+}
+
+impl Default for AlternativeParams {
+    fn default() -> Self {
+        Self {
+            construction: Construction::Sweep(SweepParams::default()),
+            within: 0.0,
         }
     }
 }
@@ -480,6 +506,9 @@ pub struct SisrParams {
     pub avg_removed: f64,
     /// Longest string removed from one tour (L_max).
     pub max_string_len: f64,
+    /// Share of the mean tour length up to which L_max and c̄ grow together on long tours
+    /// (0: off).
+    pub string_share: f64,
     /// Probability of the split-string removal, in [0, 1].
     pub split_rate: f64,
     /// Split depth β, in [0, 1].
@@ -507,6 +536,7 @@ impl Default for SisrParams {
             iterations: Iterations::PerCustomer(20.0),
             avg_removed: 10.0,
             max_string_len: 10.0,
+            string_share: 0.0,
             split_rate: 0.5,
             split_depth: 0.01,
             blink_rate: 0.01,

@@ -90,11 +90,12 @@ impl SolverConfig {
     }
 }
 
-fn validate_init(init: &InitConfig) -> Result<(), ConfigError> {
-    let c = Check {
-        prefix: "init.construction",
-    };
-    match &init.construction {
+fn validate_construction(
+    prefix: &'static str,
+    construction: &Construction,
+) -> Result<(), ConfigError> {
+    let c = Check { prefix };
+    match construction {
         Construction::Savings(p) => {
             if let Some(k) = p.neighbours {
                 c.at_least("neighbours", k as u64, 1)?;
@@ -103,11 +104,23 @@ fn validate_init(init: &InitConfig) -> Result<(), ConfigError> {
         }
         Construction::Sweep(_) => {}
     }
+    Ok(())
+}
+
+fn validate_init(init: &InitConfig) -> Result<(), ConfigError> {
+    validate_construction("init.construction", &init.construction)?;
     if let Some(ls) = &init.local_search {
         Check {
             prefix: "init.local_search",
         }
         .at_least("neighbours", ls.neighbours as u64, 1)?;
+    }
+    if let Some(a) = &init.alternative {
+        validate_construction("init.alternative.construction", &a.construction)?;
+        let c = Check {
+            prefix: "init.alternative",
+        };
+        c.non_negative("within", a.within)?;
     }
     if let Some(f) = &init.fewer_routes {
         let c = Check {
@@ -213,6 +226,7 @@ fn validate_recreate(r: &RecreateConfig) -> Result<(), ConfigError> {
             }
             c.range("avg_removed", p.avg_removed, 1.0, f64::MAX)?;
             c.range("max_string_len", p.max_string_len, 1.0, f64::MAX)?;
+            c.non_negative("string_share", p.string_share)?;
             c.range("split_rate", p.split_rate, 0.0, 1.0)?;
             c.range("split_depth", p.split_depth, 0.0, 1.0)?;
             c.range("blink_rate", p.blink_rate, 0.0, 0.999)?;

@@ -6,7 +6,9 @@
 #![deny(missing_docs)]
 pub mod accept;
 pub mod adjacency;
+pub mod alternative;
 pub use adjacency::AdjacencySubGraphs;
+pub use alternative::Alternative;
 pub mod fleet;
 pub use fleet::FewerRoutes;
 pub mod granular;

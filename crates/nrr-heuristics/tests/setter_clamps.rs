@@ -77,6 +77,14 @@ fn lower_bounds_of_real_parameters() {
         sisr().with_max_string_len(1.0),
     );
     same(
+        sisr().with_string_share(-0.5),
+        sisr().with_string_share(f64::NAN),
+    );
+    same(
+        sisr().with_string_share(-0.5),
+        sisr().with_string_share(0.0),
+    );
+    same(
         sisr().with_temperatures(-1.0, f64::NAN),
         sisr().with_temperatures(0.0, 0.0),
     );

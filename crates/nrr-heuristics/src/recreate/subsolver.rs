@@ -66,6 +66,7 @@ pub struct SisrRecreate {
     iterations: IterationBudget,
     avg_removed: f64,
     max_string_len: f64,
+    string_share: f64,
     split_rate: f64,
     split_depth: f64,
     blink_rate: f64,
@@ -83,6 +84,7 @@ impl Default for SisrRecreate {
             iterations: IterationBudget::PerCustomer(20.0),
             avg_removed: 10.0,
             max_string_len: 10.0,
+            string_share: 0.0,
             split_rate: 0.5,
             split_depth: 0.01,
             blink_rate: 0.01,
@@ -121,6 +123,17 @@ impl SisrRecreate {
     /// Values below 1 (and NaN) count as 1.
     pub fn with_max_string_len(mut self, customers: f64) -> Self {
         self.max_string_len = customers.max(1.0);
+        self
+    }
+
+    /// Ruins that grow with the tours (default 0: off): where `L_max` is below this share of
+    /// the sub-problem's mean tour length, `L_max` and `c̄` are both scaled up to it. With
+    /// 0.25, tours of up to 40 customers (every X instance) keep the defaults; Leuven2's 87
+    /// get strings of up to ~22 customers and ~22 removed on average.
+    ///
+    /// Negative values (and NaN) count as 0.
+    pub fn with_string_share(mut self, share: f64) -> Self {
+        self.string_share = if share.is_nan() { 0.0 } else { share.max(0.0) };
         self
     }
 
@@ -328,8 +341,9 @@ impl SisrRecreate {
         let n = m.num_customers();
         let used = plan.num_used_routes().max(1);
         let avg_card = n as f64 / used as f64;
-        let ls_max = self.max_string_len.min(avg_card);
-        let ks_max = 4.0 * self.avg_removed / (1.0 + ls_max) - 1.0;
+        let grow = (self.string_share * avg_card / self.max_string_len).max(1.0);
+        let ls_max = (grow * self.max_string_len).min(avg_card);
+        let ks_max = 4.0 * grow * self.avg_removed / (1.0 + ls_max) - 1.0;
         let ks = (rng.random::<f64>() * ks_max.max(0.0) + 1.0)
             .floor()
             .max(1.0) as usize;
@@ -396,5 +410,64 @@ impl Recreate for SisrRecreate {
             let scale = this.run_cooling.powf(sub.progress());
             this.solve_scaled(sub.instance(), Some(sub.current()), deadline, scale, rng)
         }))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::Point2;
+    use nrr_core::Metric;
+    use rand::SeedableRng;
+
+    /// Customers removed by `draws` ruins of a plan of `routes` tours of `len` customers
+    /// each (customers on a circle, a tour per arc), one list per ruin.
+    fn ruins(sisr: &SisrRecreate, routes: usize, len: usize, draws: usize) -> Vec<Vec<u32>> {
+        let n = routes * len;
+        let mut coords = vec![Point2::new(0.0, 0.0)];
+        coords.extend((0..n).map(|i| {
+            let a = i as f64 / n as f64 * std::f64::consts::TAU;
+            Point2::new(1000.0 * a.cos(), 1000.0 * a.sin())
+        }));
+        let mut demands = vec![1; n + 1];
+        demands[0] = 0;
+        let inst = Instance::new(
+            "arcs",
+            coords,
+            demands,
+            len as u32,
+            Metric::RoundedEuclidean,
+        )
+        .unwrap();
+        let m = DistanceMatrix::new(&inst);
+        let nb = m.nearest_customers(RUIN_NEIGHBOURS);
+        let tours: Vec<Vec<u32>> = (0..routes)
+            .map(|r| (1 + r * len..=(r + 1) * len).map(|c| c as u32).collect())
+            .collect();
+        let plan = Plan::from_routes(&m, &tours);
+        let mut rng = SolverRng::seed_from_u64(11);
+        (0..draws)
+            .map(|_| {
+                let mut removed = Vec::new();
+                sisr.ruin(&m, &nb, &mut plan.clone(), &mut removed, &mut rng);
+                removed
+            })
+            .collect()
+    }
+
+    #[test]
+    fn string_share_grows_ruins_on_long_tours_only() {
+        let plain = SisrRecreate::new();
+        let grown = SisrRecreate::new().with_string_share(0.25);
+        // Tours of 40: a quarter is 10 = L_max, nothing changes.
+        assert_eq!(ruins(&plain, 6, 40, 300), ruins(&grown, 6, 40, 300));
+        // Tours of 120: L_max and c̄ grow to 30.
+        let mean = |r: Vec<Vec<u32>>| r.iter().map(Vec::len).sum::<usize>() as f64 / r.len() as f64;
+        let (a, b) = (
+            mean(ruins(&plain, 3, 120, 300)),
+            mean(ruins(&grown, 3, 120, 300)),
+        );
+        assert!(b > 2.0 * a, "mean removed {a} without, {b} with the share");
+        assert!(ruins(&grown, 3, 120, 300).iter().all(|r| r.len() <= 3 * 30));
     }
 }
