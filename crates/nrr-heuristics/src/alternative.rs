@@ -7,8 +7,7 @@
 //! higher cost: Leuven2 (46 tours of 87) 1.6 % above savings, Brussels2 11 %. The SG search
 //! keeps the shape it starts from (an SG holds a few neighbouring tours, and moving a tour's
 //! customers onto the legs of others needs tours from all over the instance in one SG), so
-//! starting from the petals gave 1.1 % instead of 2.4 % on Leuven2 at 60 s, where savings' start
-//! is 2 points behind at the end.
+//! starting from the petals gave 1.3 % instead of 2.4 % on Leuven2 at 60 s (mean of 3 seeds).
 
 use nrr_core::{InitialSolution, Problem, Solution, SolverRng, StrategyError};
 
