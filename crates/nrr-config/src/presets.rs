@@ -100,7 +100,8 @@ pub const NRR_HEURISTIC_RUN_COOLING: f64 = 0.1;
 /// 2.08 vs 3.26 (1.114), Leuven1 0.25 vs 0.42 (1.130), Antwerp2 1.26 vs 1.34 (1.139); Antwerp1
 /// 0.36 vs 0.32 (1.156), Ghent1 0.43 vs 0.39 (1.172), Flanders2 5.64 vs 3.65 (1.176). Brussels1
 /// (1.20) and Flanders1 (1.23) keep savings. All 32 X instances with n ≥ 501 (ratios 0.99–1.13)
-/// take the sweep: 30 s mean gap 0.470 → 0.467 % (`docs/experiments/2026-12-16-petal-starts.md`).
+/// take the sweep: 30 s mean gap 0.470 → 0.467 % with `init.construction.kind=sweep`, 0.560 %
+/// with this preset (one seed each; `docs/experiments/2026-12-16-petal-starts.md`).
 pub const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
 
 /// Ruins of `nrr-heuristic`'s sub-solver that grow with long tours: the SISR string length and
