@@ -53,11 +53,7 @@ impl<I: InitialSolution, A: InitialSolution> Alternative<I, A> {
     /// The alternative is kept while it costs at most this fraction more than `init`'s
     /// solution (default 0: only if no costlier; negative and NaN values are 0).
     pub fn with_within(mut self, within: f64) -> Self {
-        self.within = if within.is_nan() {
-            0.0
-        } else {
-            within.max(0.0)
-        };
+        self.within = within.max(0.0);
         self
     }
 }

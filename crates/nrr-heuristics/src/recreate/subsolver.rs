@@ -133,7 +133,7 @@ impl SisrRecreate {
     ///
     /// Negative values (and NaN) count as 0.
     pub fn with_string_share(mut self, share: f64) -> Self {
-        self.string_share = if share.is_nan() { 0.0 } else { share.max(0.0) };
+        self.string_share = share.max(0.0);
         self
     }
 
