@@ -132,10 +132,25 @@ impl SolverConfig {
 fn build_init(init: &InitConfig) -> Box<dyn InitialSolution + 'static> {
     let search =
         |ls: &LocalSearchParams| h::GranularSearch::default().with_neighbours(ls.neighbours);
-    let improved = |c: &Construction| -> Box<dyn InitialSolution + 'static> {
+    let one = |c: &Construction| -> Box<dyn InitialSolution + 'static> {
         match &init.local_search {
             Some(ls) => Box::new(h::Improved::new(construction(c)).with_search(search(ls))),
             None => construction(c),
+        }
+    };
+    // Savings with several radial weights: the cheapest of them, each improved.
+    let improved = |c: &Construction| -> Box<dyn InitialSolution + 'static> {
+        match c {
+            Construction::Savings(p) if p.mu.values().len() > 1 => {
+                let each = p.mu.values().into_iter().map(|mu| {
+                    one(&Construction::Savings(SavingsParams {
+                        mu: RadialWeights::One(mu),
+                        ..p.clone()
+                    }))
+                });
+                Box::new(h::Cheapest::new(each.collect()))
+            }
+            _ => one(c),
         }
     };
     let built = match &init.alternative {
@@ -168,7 +183,10 @@ fn construction(c: &Construction) -> Box<dyn InitialSolution + 'static> {
 }
 
 fn savings(p: &SavingsParams) -> h::Savings {
-    let s = h::Savings::default().with_lambda(p.lambda);
+    // Several weights are split into one savings each by `build_init`.
+    let s = h::Savings::default()
+        .with_lambda(p.lambda)
+        .with_mu(p.mu.values().first().copied().unwrap_or(0.0));
     match p.neighbours {
         Some(k) => s.with_neighbours(k),
         None => s,
@@ -289,6 +307,7 @@ fn build_recreate(
                 .with_blink_rate(p.blink_rate)
                 .with_temperatures(p.start_temperature, p.end_temperature)
                 .with_run_cooling(p.run_cooling)
+                .with_warm_up(p.warm_up)
                 .with_savings_start(p.savings_start)
                 .with_local_search(p.local_search)
                 .with_neighbours(p.neighbours),
@@ -382,6 +401,7 @@ mod tests {
             .with_blink_rate(sisr.blink_rate)
             .with_temperatures(sisr.start_temperature, sisr.end_temperature)
             .with_run_cooling(sisr.run_cooling)
+            .with_warm_up(sisr.warm_up)
             .with_savings_start(sisr.savings_start)
             .with_local_search(sisr.local_search)
             .with_neighbours(sisr.neighbours);

@@ -115,6 +115,20 @@ mod tests {
             panic!()
         };
         assert_eq!(savings.lambda, 2.0);
+        // The radial weight: one number or a list.
+        c.set("init.construction.mu", "1.5").unwrap();
+        let Construction::Savings(savings) = &c.init.construction else {
+            panic!()
+        };
+        assert_eq!(savings.mu, RadialWeights::One(1.5));
+        c.set("init.construction.mu", "[0, 2.0]").unwrap();
+        let Construction::Savings(savings) = &c.init.construction else {
+            panic!()
+        };
+        assert_eq!(savings.mu.values(), vec![0.0, 2.0]);
+        assert!(c.set("init.construction.mu", "[]").is_err());
+        assert!(c.set("init.construction.mu", "[1.0, -1.0]").is_err());
+        assert!(c.set("init.construction.mu", "\"x\"").is_err());
     }
 
     #[test]

@@ -19,14 +19,16 @@ pub enum Preset {
     /// best-insertion recreate (farthest customer first: in random order it never improved a
     /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
-    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: savings init
+    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheapest of
+    /// three savings starts with radial weights 0, 1 and 2 ([`NRR_HEURISTIC_SAVINGS_MU`]), each
     /// improved by a granular local search over the whole instance, or the sweep's improved the
     /// same way where it costs at most 15 % more ([`NRR_HEURISTIC_SWEEP_WITHIN`]), disjoint adjacency SGs
     /// (tours grouped by the near-neighbour links between them, cut by the sweep's rule: 200
     /// customers, at least 16 tours up to 1/8 of the customers), random scores, disjoint
     /// selection (16), simulated annealing; the sub-solver's temperatures cool over the run
-    /// ([`NRR_HEURISTIC_RUN_COOLING`]) and its ruins grow on long tours
-    /// ([`NRR_HEURISTIC_STRING_SHARE`]).
+    /// ([`NRR_HEURISTIC_RUN_COOLING`]), its ruins grow on long tours
+    /// ([`NRR_HEURISTIC_STRING_SHARE`]) and its first sub-solves are short
+    /// ([`NRR_HEURISTIC_WARM_UP`]).
     ///
     /// Adjacency SGs instead of the paper's sweep: where tours are long, a sweep SG is a run of
     /// a few tours in the angular order of their centres, and many tours whose customers are
@@ -111,6 +113,21 @@ pub const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
 /// (savings start) 3.65 → 3.36 %. Fixed strings of 20 / 30 on Leuven2: 1.94 / 2.32 % (10: 2.33).
 pub const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
 
+/// Radial weights of `nrr-heuristic`'s savings starts: each is built and improved by the
+/// granular local search, and the cheapest kept (before the sweep's start is weighed against
+/// it). Paessens' term `μ · |d(0, i) − d(0, j)|` favours links that run away from the depot, so
+/// the tours become petals like those of the best known solutions. After the local search,
+/// μ = 1 gave the cheapest start on 9 of the 10 Belgium instances and μ = 2 on Flanders2
+/// (7.34 % above the BKS, classic savings 8.24 %); Flanders2 at 154 s: 1.42 % from the μ = 2
+/// start, 2.19 % from μ = 1, 2.66 % from classic savings (seed 1).
+pub const NRR_HEURISTIC_SAVINGS_MU: [f64; 3] = [0.0, 1.0, 2.0];
+
+/// Warm-up of `nrr-heuristic`'s sub-solver: sub-problems cut in the first 10 % of the run get
+/// a share of the SISR budget that grows with the progress (1/16 at the start). Where an engine
+/// iteration of full sub-solves takes 12–20 s (Brussels2, Flanders2), the first improvement
+/// otherwise came after 10 % of FILO2's time.
+pub const NRR_HEURISTIC_WARM_UP: f64 = 0.1;
+
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
 
@@ -160,6 +177,10 @@ impl Preset {
             ),
             Preset::NrrHeuristic => SolverConfig::with_search(
                 InitConfig {
+                    construction: Construction::Savings(SavingsParams {
+                        mu: RadialWeights::Cheapest(NRR_HEURISTIC_SAVINGS_MU.to_vec()),
+                        ..SavingsParams::default()
+                    }),
                     local_search: Some(LocalSearchParams::default()),
                     alternative: Some(AlternativeParams {
                         construction: Construction::Sweep(SweepParams::default()),
@@ -181,6 +202,7 @@ impl Preset {
                         iterations: Iterations::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
                         run_cooling: NRR_HEURISTIC_RUN_COOLING,
                         string_share: NRR_HEURISTIC_STRING_SHARE,
+                        warm_up: NRR_HEURISTIC_WARM_UP,
                         ..SisrParams::default()
                     }),
                 ),

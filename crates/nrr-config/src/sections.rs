@@ -101,8 +101,33 @@ pub struct SavingsParams {
     /// neighbour lists); the whole lists when absent.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub neighbours: Option<usize>,
-    /// Route-shape weight λ of `s(i, j) = d(0, i) + d(0, j) − λ d(i, j)`.
+    /// Route-shape weight λ of `s(i, j) = d(0, i) + d(0, j) − λ d(i, j) + μ |d(0, i) − d(0, j)|`.
     pub lambda: f64,
+    /// Radial weight μ of that saving (0: classic savings; larger: petal-shaped routes), or a
+    /// list of them: each is built (and improved by the local search, if any) and the cheapest
+    /// start is kept.
+    pub mu: RadialWeights,
+}
+
+/// One radial weight of savings (`mu = 1.0`), or several to keep the cheapest start of
+/// (`mu = [0.0, 1.0, 2.0]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum RadialWeights {
+    /// One weight.
+    One(f64),
+    /// Several weights; the cheapest start is kept.
+    Cheapest(Vec<f64>),
+}
+
+impl RadialWeights {
+    /// The weights, in order.
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            RadialWeights::One(mu) => vec![*mu],
+            RadialWeights::Cheapest(mus) => mus.clone(),
+        }
+    }
 }
 
 impl Default for SavingsParams {
@@ -110,6 +135,7 @@ impl Default for SavingsParams {
         Self {
             neighbours: None,
             lambda: 1.0,
+            mu: RadialWeights::One(0.0),
         }
     }
 }
@@ -522,6 +548,9 @@ pub struct SisrParams {
     /// Cooling over the run, in [0, 1]: a sub-problem cut at progress `p` anneals at both
     /// temperatures times `run_cooling^p` (1: the same temperatures all run long).
     pub run_cooling: f64,
+    /// Short sub-solves at the start, in [0, 1]: a sub-problem cut at progress `p` below it
+    /// gets `p / warm_up` of the iteration budget, at least 1/16 (0: off).
+    pub warm_up: f64,
     /// Also start from a savings solution of the sub-problem, keeping the better start.
     pub savings_start: bool,
     /// The local search on the starts and on the final solution.
@@ -543,6 +572,7 @@ impl Default for SisrParams {
             start_temperature: 1.0,
             end_temperature: 0.03,
             run_cooling: 1.0,
+            warm_up: 0.0,
             savings_start: false,
             local_search: true,
             neighbours: 20,

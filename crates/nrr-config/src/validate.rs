@@ -101,6 +101,13 @@ fn validate_construction(
                 c.at_least("neighbours", k as u64, 1)?;
             }
             c.non_negative("lambda", p.lambda)?;
+            let mus = p.mu.values();
+            if mus.is_empty() {
+                return Err(invalid(c.key("mu"), "must list at least one weight".into()));
+            }
+            for mu in mus {
+                c.non_negative("mu", mu)?;
+            }
         }
         Construction::Sweep(_) => {}
     }
@@ -233,6 +240,7 @@ fn validate_recreate(r: &RecreateConfig) -> Result<(), ConfigError> {
             c.non_negative("start_temperature", p.start_temperature)?;
             c.non_negative("end_temperature", p.end_temperature)?;
             c.range("run_cooling", p.run_cooling, 0.0, 1.0)?;
+            c.range("warm_up", p.warm_up, 0.0, 1.0)?;
             c.at_least("neighbours", p.neighbours as u64, 1)?;
         }
         RecreateConfig::Pomo(p) => {

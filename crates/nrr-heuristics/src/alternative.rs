@@ -1,4 +1,5 @@
-//! [`Alternative`]: two initial solutions, the second kept unless it costs much more.
+//! [`Alternative`]: two initial solutions, the second kept unless it costs much more;
+//! [`Cheapest`]: the cheapest of several.
 //!
 //! The cheaper start is not always the better one for the search. With a depot at the edge of
 //! the customers and long tours, savings (improved by the granular local search) builds compact
@@ -10,6 +11,7 @@
 //! starting from the petals gave 1.3 % instead of 2.4 % on Leuven2 at 60 s (mean of 3 seeds).
 
 use nrr_core::{InitialSolution, Problem, Solution, SolverRng, StrategyError};
+use rayon::prelude::*;
 
 /// The solution of `alternative` where it costs at most `1 + within` times `init`'s, else
 /// `init`'s (named `"<init>|<alternative>"`).
@@ -82,10 +84,93 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
     }
 }
 
+/// The cheapest feasible solution of several initial solutions, built in parallel (named
+/// `"cheapest(<a>,<b>,…)"`; ties go to the earlier one).
+///
+/// Every start draws from its own copy of the rng, and the rng then goes on as after the
+/// first start alone, so the result depends neither on the thread count nor on how many starts
+/// follow the first. Starts that fail or return infeasible solutions are passed over; where all
+/// do, the first one's result (its error, or its infeasible solution for the engine to report)
+/// is returned.
+///
+/// ```
+/// use nrr_core::{InitialSolution, Problem, SolverRng};
+/// use nrr_heuristics::{Cheapest, Savings};
+/// use rand::SeedableRng;
+///
+/// let problem = Problem::new(nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap());
+/// let mut init = Cheapest::new(vec![
+///     Box::new(Savings::default()),
+///     Box::new(Savings::default().with_mu(1.0)),
+/// ]);
+/// assert_eq!(init.name(), "cheapest(savings,savings)");
+/// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
+/// s.validate(problem.instance()).unwrap();
+/// ```
+pub struct Cheapest {
+    starts: Vec<Box<dyn InitialSolution>>,
+    name: String,
+}
+
+impl Cheapest {
+    /// The cheapest of `starts` (at least one).
+    ///
+    /// # Panics
+    /// If `starts` is empty.
+    pub fn new(starts: Vec<Box<dyn InitialSolution>>) -> Self {
+        assert!(!starts.is_empty(), "Cheapest needs at least one start");
+        let names: Vec<&str> = starts.iter().map(|s| s.name()).collect();
+        let name = format!("cheapest({})", names.join(","));
+        Self { starts, name }
+    }
+}
+
+impl std::fmt::Debug for Cheapest {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Cheapest")
+            .field("name", &self.name)
+            .finish()
+    }
+}
+
+impl InitialSolution for Cheapest {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn initial(
+        &mut self,
+        problem: &Problem,
+        rng: &mut SolverRng,
+    ) -> Result<Solution, StrategyError> {
+        let origin = rng.clone();
+        let mut built: Vec<(Result<Solution, StrategyError>, SolverRng)> = self
+            .starts
+            .par_iter_mut()
+            .map(|start| {
+                let mut own = origin.clone();
+                (start.initial(problem, &mut own), own)
+            })
+            .collect();
+        let inst = problem.instance();
+        let cheapest = built
+            .iter()
+            .enumerate()
+            .filter_map(|(k, (r, _))| match r {
+                Ok(s) if s.validate(inst).is_ok() => Some((k, s.cost(inst))),
+                _ => None,
+            })
+            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+            .map_or(0, |(k, _)| k);
+        *rng = built[0].1.clone();
+        built.swap_remove(cheapest).0
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::{Savings, Sweep};
+    use crate::{Improved, Savings, Sweep};
     use nrr_core::{ExplicitMatrix, Instance};
     use rand::SeedableRng;
 
@@ -125,6 +210,43 @@ mod tests {
         run(&mut init, &problem, &mut with);
         run(&mut Savings::default(), &problem, &mut without);
         assert_eq!(with, without);
+    }
+
+    #[test]
+    fn cheapest_keeps_the_cheapest_and_the_first_ones_rng() {
+        let problem = x101();
+        let inst = problem.instance();
+        let rng = || SolverRng::seed_from_u64(4);
+        // Improved by the local search, which draws from the rng.
+        let start = |k: usize| -> Box<dyn InitialSolution> {
+            match k {
+                0 => Box::new(Improved::new(Savings::default())),
+                _ => Box::new(Improved::new(Sweep::default())),
+            }
+        };
+        let savings = run(&mut start(0), &problem, &mut rng());
+        let sweep = run(&mut start(1), &problem, &mut rng());
+        assert!(sweep.cost(inst) > savings.cost(inst));
+        for order in [[0, 1], [1, 0]] {
+            let mut init = Cheapest::new(order.iter().map(|&k| start(k)).collect());
+            let mut with = rng();
+            assert_eq!(run(&mut init, &problem, &mut with), savings);
+            let mut first_alone = rng();
+            run(&mut start(order[0]), &problem, &mut first_alone);
+            assert_eq!(with, first_alone);
+            assert_ne!(with, rng());
+        }
+        // A failing start (the sweep without coordinates) is passed over.
+        let m = ExplicitMatrix::from_lower_row(4, vec![2.0, 2.0, 1.0, 3.0, 2.0, 1.0]).unwrap();
+        let matrix = Problem::new(Instance::from_matrix("m", m, vec![0, 1, 1, 1], 2).unwrap());
+        let mut init = Cheapest::new(vec![
+            Box::new(Sweep::default()),
+            Box::new(Savings::default()),
+        ]);
+        let s = run(&mut init, &matrix, &mut rng());
+        assert_eq!(s, run(&mut Savings::default(), &matrix, &mut rng()));
+        let mut failing = Cheapest::new(vec![Box::new(Sweep::default())]);
+        assert!(failing.initial(&matrix, &mut rng()).is_err());
     }
 
     #[test]

@@ -8,7 +8,7 @@ pub mod accept;
 pub mod adjacency;
 pub mod alternative;
 pub use adjacency::AdjacencySubGraphs;
-pub use alternative::Alternative;
+pub use alternative::{Alternative, Cheapest};
 pub mod fleet;
 pub use fleet::FewerRoutes;
 pub mod granular;

@@ -10,10 +10,11 @@ use rayon::slice::ParallelSliceMut;
 ///
 /// Every customer starts in its own route. For each pair `(i, j)` where `j` is among the `k`
 /// nearest neighbours of `i` (or the reverse), the saving
-/// `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j)` is computed; pairs with `s ≥ 0` are processed in
-/// decreasing order of saving (ties: smaller `i`, then smaller `j`, so runs are deterministic).
-/// A pair merges the two routes of `i` and `j` when both are route ends, the routes differ and
-/// their joint load fits the capacity. Customers never merged stay in single-customer routes.
+/// `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j) + μ · |d(0, i) − d(0, j)|` is computed; pairs with
+/// `s ≥ 0` are processed in decreasing order of saving (ties: smaller `i`, then smaller `j`, so
+/// runs are deterministic). A pair merges the two routes of `i` and `j` when both are route ends,
+/// the routes differ and their joint load fits the capacity. Customers never merged stay in
+/// single-customer routes.
 ///
 /// Restricting to `k` neighbours keeps the pair list at `n · k` entries, so 30,000 customers
 /// take well under a second instead of the `O(n²)` classic version; each merge is `O(α(n))`
@@ -40,14 +41,17 @@ use rayon::slice::ParallelSliceMut;
 pub struct Savings {
     neighbours: Option<usize>,
     lambda: f64,
+    mu: f64,
 }
 
 impl Default for Savings {
-    /// All neighbours of the problem's lists (40 by default) and `λ = 1` (classic savings).
+    /// All neighbours of the problem's lists (40 by default), `λ = 1` and `μ = 0` (classic
+    /// savings).
     fn default() -> Self {
         Self {
             neighbours: None,
             lambda: 1.0,
+            mu: 0.0,
         }
     }
 }
@@ -64,6 +68,14 @@ impl Savings {
     /// (default 1; larger values favour merging close customers, giving more circular routes).
     pub fn with_lambda(mut self, lambda: f64) -> Self {
         self.lambda = lambda;
+        self
+    }
+
+    /// The radial weight `μ` of `s(i, j) = … + μ · |d(0, i) − d(0, j)|` (Paessens 1988; default
+    /// 0): a bonus for linking customers at different distances from the depot, which gives
+    /// routes that run outward and back (petals) instead of compact clusters.
+    pub fn with_mu(mut self, mu: f64) -> Self {
+        self.mu = mu;
         self
     }
 
@@ -90,7 +102,8 @@ impl Savings {
                     continue;
                 }
                 let (a, b) = if i < j { (i, j) } else { (j, i) };
-                let s = di + inst.dist(DEPOT, j) - self.lambda * inst.dist(i, j);
+                let dj = inst.dist(DEPOT, j);
+                let s = di + dj - self.lambda * inst.dist(i, j) + self.mu * (di - dj).abs();
                 // A merge at zero saving costs nothing and saves a route (customers on the
                 // depot, e.g. zero-demand ones, have s = 0 with every neighbour).
                 if s >= 0.0 {
@@ -229,6 +242,42 @@ mod tests {
         let routes = Savings::default().routes(&Problem::new(inst));
         assert_eq!(routes.len(), 1);
         assert_eq!(routes[0].len(), 2);
+    }
+
+    #[test]
+    fn the_radial_weight_makes_petals() {
+        // Two rays from the depot: customers 1 (10, 0) and 2 (20, 0) on one, 3 (8, 6) and
+        // 4 (16, 12) on the other; two per route. Classic savings joins the far ends 2–4 across
+        // the rays (saving 27.4 against 20 for 1–2); with μ = 2 each ray becomes a route (40
+        // against 36.6 for the best crossing pair).
+        let xy = [
+            (0.0, 0.0),
+            (10.0, 0.0),
+            (20.0, 0.0),
+            (8.0, 6.0),
+            (16.0, 12.0),
+        ];
+        let coords = xy.iter().map(|&(x, y)| Point2::new(x, y)).collect();
+        let inst = Instance::new("p", coords, vec![0, 1, 1, 1, 1], 2, Metric::Euclidean).unwrap();
+        let problem = Problem::new(inst);
+        let sorted = |savings: Savings| {
+            let mut routes: Vec<Vec<NodeId>> = savings
+                .routes(&problem)
+                .iter()
+                .map(|r| {
+                    let mut c = r.clone();
+                    c.sort_unstable();
+                    c
+                })
+                .collect();
+            routes.sort_unstable();
+            routes
+        };
+        assert_eq!(sorted(Savings::default()), vec![vec![1, 3], vec![2, 4]]);
+        assert_eq!(
+            sorted(Savings::default().with_mu(2.0)),
+            vec![vec![1, 2], vec![3, 4]]
+        );
     }
 
     #[test]

@@ -210,12 +210,17 @@ proptest! {
         capacity in 1u32..60,
         demand_frac in 0.05f64..1.0,
         lambda in 0.5f64..2.0,
+        mu in 0.0f64..1.0,
     ) {
         let max_demand = ((capacity as f64 * demand_frac).ceil() as u32).clamp(1, capacity);
         let problem = Problem::new(random_instance(seed, n, max_demand, capacity));
         let inst = problem.instance();
         let mut rng = SolverRng::seed_from_u64(seed);
-        let savings = Savings::default().with_lambda(lambda).initial(&problem, &mut rng).unwrap();
+        let savings = Savings::default()
+            .with_lambda(lambda)
+            .with_mu(mu)
+            .initial(&problem, &mut rng)
+            .unwrap();
         prop_assert!(savings.validate(inst).is_ok());
         let mut sweep = Sweep::default();
         for direction in [SweepDirection::Both, SweepDirection::Forward, SweepDirection::Backward] {

@@ -296,6 +296,32 @@ fn run_cooling_follows_the_sub_problems_progress() {
 }
 
 #[test]
+fn warm_up_shortens_the_early_sub_solves() {
+    let inst = random_instance(80, 40, 11, Metric::RoundedEuclidean, 6);
+    let start = start_solution(&inst, false, 11);
+    let subs = sub_problems(&inst, &start, 2, 5);
+    let solve = |sisr: SisrRecreate, progress: f64| {
+        let batch: Vec<SubProblem> = subs
+            .iter()
+            .cloned()
+            .map(|s| s.with_progress(progress))
+            .collect();
+        let mut sisr = sisr;
+        sisr.recreate(&batch, None, &mut SolverRng::seed_from_u64(3))
+            .unwrap()
+    };
+    let fixed = |k| SisrRecreate::new().with_iterations(IterationBudget::Fixed(k));
+    let warm = || fixed(1600).with_warm_up(0.5);
+    // Progress 0: 1/16 of the budget; 0.25: half; from 0.5 on: all of it.
+    assert_eq!(solve(warm(), 0.0), solve(fixed(100), 0.0));
+    assert_eq!(solve(warm(), 0.01), solve(fixed(100), 0.01));
+    assert_eq!(solve(warm(), 0.25), solve(fixed(800), 0.25));
+    assert_eq!(solve(warm(), 0.5), solve(fixed(1600), 0.5));
+    assert_eq!(solve(warm(), 0.9), solve(fixed(1600), 0.9));
+    assert_ne!(solve(fixed(100), 0.0), solve(fixed(1600), 0.0));
+}
+
+#[test]
 fn budgets_and_names() {
     assert_eq!(IterationBudget::Fixed(7).for_customers(100), 7);
     assert_eq!(IterationBudget::PerCustomer(2.5).for_customers(3), 8);

@@ -58,6 +58,8 @@ fn fractions_are_clamped_and_nan_counts_as_the_lower_bound() {
         sisr().with_blink_rate(0.0),
     );
     same(sisr().with_run_cooling(2.0), sisr().with_run_cooling(1.0));
+    same(sisr().with_warm_up(1.5), sisr().with_warm_up(1.0));
+    same(sisr().with_warm_up(f64::NAN), sisr().with_warm_up(0.0));
     same(
         sisr().with_run_cooling(f64::NAN),
         sisr().with_run_cooling(0.0),

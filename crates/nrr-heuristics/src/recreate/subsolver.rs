@@ -34,6 +34,8 @@ impl IterationBudget {
 const RUIN_NEIGHBOURS: usize = 40;
 /// Iterations between two looks at the clock.
 const CLOCK_EVERY: u64 = 64;
+/// Smallest share of the iteration budget under the warm-up (that of progress 0).
+const WARM_UP_FLOOR: f64 = 1.0 / 16.0;
 
 /// Slack Induction by String Removals (Christiaens & Vanden Berghe, 2020) as a sub-solver.
 ///
@@ -73,6 +75,7 @@ pub struct SisrRecreate {
     start_temperature: f64,
     end_temperature: f64,
     run_cooling: f64,
+    warm_up: f64,
     savings_start: bool,
     local_search: bool,
     neighbours: usize,
@@ -91,6 +94,7 @@ impl Default for SisrRecreate {
             start_temperature: 1.0,
             end_temperature: 0.03,
             run_cooling: 1.0,
+            warm_up: 0.0,
             savings_start: false,
             local_search: true,
             neighbours: 20,
@@ -185,6 +189,27 @@ impl SisrRecreate {
         self
     }
 
+    /// Short sub-solves at the start of the run (default 0: off): a sub-problem cut at progress
+    /// `p` below `share` ([`SubProblem::progress`]) gets `p / share` of the iteration budget,
+    /// at least 1/16 of it. On instances where an engine iteration of full sub-solves takes
+    /// seconds (16 SGs of ~2,000 customers), the first improvements come that much sooner.
+    ///
+    /// Clamped into [0, 1] (NaN counts as 0).
+    pub fn with_warm_up(mut self, share: f64) -> Self {
+        self.warm_up = crate::clamp_nan_low(share, 0.0, 1.0);
+        self
+    }
+
+    /// The share of the iteration budget of a sub-problem cut at `progress` (see
+    /// [`SisrRecreate::with_warm_up`]).
+    fn budget_share(&self, progress: f64) -> f64 {
+        if progress < self.warm_up {
+            (progress / self.warm_up).max(WARM_UP_FLOOR)
+        } else {
+            1.0
+        }
+    }
+
     /// Also start from a savings solution of the sub-instance, keeping the better start
     /// (default off: the warm start is usually the better one).
     pub fn with_savings_start(mut self, on: bool) -> Self {
@@ -221,16 +246,18 @@ impl SisrRecreate {
         deadline: Option<Instant>,
         rng: &mut SolverRng,
     ) -> Solution {
-        self.solve_scaled(instance, start, deadline, 1.0, rng)
+        self.solve_scaled(instance, start, deadline, 1.0, 1.0, rng)
     }
 
-    /// [`SisrRecreate::solve`] with both temperatures multiplied by `temperature_scale`.
+    /// [`SisrRecreate::solve`] with both temperatures multiplied by `temperature_scale` and
+    /// the iteration budget by `budget_share`.
     fn solve_scaled(
         &self,
         instance: &Instance,
         start: Option<&Solution>,
         deadline: Option<Instant>,
         temperature_scale: f64,
+        budget_share: f64,
         rng: &mut SolverRng,
     ) -> Solution {
         let start = start.filter(|s| s.validate(instance).is_ok());
@@ -268,7 +295,7 @@ impl SisrRecreate {
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .expect("at least one start");
 
-        let iterations = self.iterations.for_customers(n);
+        let iterations = (self.iterations.for_customers(n) as f64 * budget_share).ceil() as u64;
         let mut best = cur.clone();
         if n >= 2 && iterations > 0 {
             let eps = 1e-9 * m.max_dist().max(1.0);
@@ -407,8 +434,17 @@ impl Recreate for SisrRecreate {
     ) -> Result<Vec<Solution>, StrategyError> {
         let this = &*self;
         Ok(solve_batch(batch, rng, |sub, rng| {
-            let scale = this.run_cooling.powf(sub.progress());
-            this.solve_scaled(sub.instance(), Some(sub.current()), deadline, scale, rng)
+            let progress = sub.progress();
+            let scale = this.run_cooling.powf(progress);
+            let share = this.budget_share(progress);
+            this.solve_scaled(
+                sub.instance(),
+                Some(sub.current()),
+                deadline,
+                scale,
+                share,
+                rng,
+            )
         }))
     }
 }
