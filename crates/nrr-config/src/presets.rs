@@ -22,11 +22,11 @@ pub enum Preset {
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheapest of
     /// three savings starts with radial weights 0, 1 and 2 ([`NRR_HEURISTIC_SAVINGS_MU`]), each
     /// improved by a granular local search over the whole instance, or the sweep's improved the
-    /// same way where it costs at most 15 % more ([`NRR_HEURISTIC_SWEEP_WITHIN`]), disjoint adjacency SGs
-    /// (tours grouped by the near-neighbour links between them, cut by the sweep's rule: 200
-    /// customers, at least 16 tours up to 1/8 of the customers), random scores, disjoint
-    /// selection (16), simulated annealing; the sub-solver's temperatures cool over the run
-    /// ([`NRR_HEURISTIC_RUN_COOLING`]), its ruins grow on long tours
+    /// same way where it costs at most 15 % more ([`NRR_HEURISTIC_SWEEP_WITHIN`]), disjoint
+    /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
+    /// rule: 200 customers, at least 16 tours up to 1/8 of the customers), random scores,
+    /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
+    /// the run ([`NRR_HEURISTIC_RUN_COOLING`]), its ruins grow on long tours
     /// ([`NRR_HEURISTIC_STRING_SHARE`]) and its first sub-solves are short
     /// ([`NRR_HEURISTIC_WARM_UP`]).
     ///
@@ -109,8 +109,9 @@ pub const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
 /// Ruins of `nrr-heuristic`'s sub-solver that grow with long tours: the SISR string length and
 /// mean ruin size (10 and 10) are scaled up to a quarter of the SG's mean tour length (no change
 /// on tours of up to 40 customers, e.g. every X instance). At 60 s, seed 1, with the sweep start:
-/// Leuven2 1.41 → 1.01 %, Ghent2 2.45 → 2.28, Antwerp2 1.26 → 1.07, Brussels2 2.08 → 2.15; Flanders2
-/// (savings start) 3.65 → 3.36 %. Fixed strings of 20 / 30 on Leuven2: 1.94 / 2.32 % (10: 2.33).
+/// Leuven2 1.41 → 1.01 %, Ghent2 2.45 → 2.28, Antwerp2 1.26 → 1.07, Brussels2 2.08 → 2.15;
+/// Flanders2 (savings start) 3.65 → 3.36 %. Fixed strings of 20 / 30 on Leuven2: 1.94 / 2.32 %
+/// (10: 2.33).
 pub const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
 
 /// Radial weights of `nrr-heuristic`'s savings starts: each is built and improved by the
