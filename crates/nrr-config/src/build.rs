@@ -9,6 +9,7 @@ use nrr_core::{
 };
 use nrr_heuristics::{self as h, accept};
 use std::path::PathBuf;
+use std::time::Duration;
 
 /// A function from a configured model name to the path prefix of its files.
 type FindModel<'r> = dyn Fn(&str) -> Result<PathBuf, String> + 'r;
@@ -308,6 +309,7 @@ fn build_recreate(
                 .with_temperatures(p.start_temperature, p.end_temperature)
                 .with_run_cooling(p.run_cooling)
                 .with_warm_up(p.warm_up)
+                .with_deepening(Duration::from_secs_f64(p.deepen_after), p.deepen_power)
                 .with_savings_start(p.savings_start)
                 .with_local_search(p.local_search)
                 .with_neighbours(p.neighbours),
@@ -402,6 +404,10 @@ mod tests {
             .with_temperatures(sisr.start_temperature, sisr.end_temperature)
             .with_run_cooling(sisr.run_cooling)
             .with_warm_up(sisr.warm_up)
+            .with_deepening(
+                Duration::from_secs_f64(sisr.deepen_after),
+                sisr.deepen_power,
+            )
             .with_savings_start(sisr.savings_start)
             .with_local_search(sisr.local_search)
             .with_neighbours(sisr.neighbours);

@@ -27,8 +27,9 @@ pub enum Preset {
     /// rule: 200 customers, at least 16 tours up to 1/8 of the customers), random scores,
     /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
     /// the run ([`NRR_HEURISTIC_RUN_COOLING`]), its ruins grow on long tours
-    /// ([`NRR_HEURISTIC_STRING_SHARE`]) and its first sub-solves are short
-    /// ([`NRR_HEURISTIC_WARM_UP`]).
+    /// ([`NRR_HEURISTIC_STRING_SHARE`]), its first sub-solves are short
+    /// ([`NRR_HEURISTIC_WARM_UP`]) and long runs get deeper ones
+    /// ([`NRR_HEURISTIC_DEEPEN_AFTER_S`]).
     ///
     /// Adjacency SGs instead of the paper's sweep: where tours are long, a sweep SG is a run of
     /// a few tours in the angular order of their centres, and many tours whose customers are
@@ -129,6 +130,15 @@ pub const NRR_HEURISTIC_SAVINGS_MU: [f64; 3] = [0.0, 1.0, 2.0];
 /// otherwise came after 10 % of FILO2's time.
 pub const NRR_HEURISTIC_WARM_UP: f64 = 0.1;
 
+/// Deeper sub-solves in long runs of `nrr-heuristic`: above 60 s per thousand customers, the
+/// SISR budget per customer grows with the time budget (power 1: 500 per customer for a
+/// 1,000-customer instance at 600 s). The same 50 per customer repeated over a long run stalls:
+/// X-n1001-k43 at 300 s, one thread, seed 1, with 50 / 125 / 250 / 500 per customer: 0.72 /
+/// 0.38 / 0.28 / 0.32 %; X-n627-k43 with 50 / 250: 0.45 / 0.27 %. Scaled per customer of the
+/// instance, so runs of at most a minute per thousand customers (X at 30 s, Belgium at
+/// FILO2's times) keep the tuned budget.
+pub const NRR_HEURISTIC_DEEPEN_AFTER_S: f64 = 60.0;
+
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
 
@@ -204,6 +214,7 @@ impl Preset {
                         run_cooling: NRR_HEURISTIC_RUN_COOLING,
                         string_share: NRR_HEURISTIC_STRING_SHARE,
                         warm_up: NRR_HEURISTIC_WARM_UP,
+                        deepen_after: NRR_HEURISTIC_DEEPEN_AFTER_S,
                         ..SisrParams::default()
                     }),
                 ),

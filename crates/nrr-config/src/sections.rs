@@ -551,6 +551,13 @@ pub struct SisrParams {
     /// Short sub-solves at the start, in [0, 1]: a sub-problem cut at progress `p` below it
     /// gets `p / warm_up` of the iteration budget, at least 1/16 (0: off).
     pub warm_up: f64,
+    /// Deeper sub-solves in long runs, in seconds per thousand customers (0: off): a run with a
+    /// time budget of `t` seconds per thousand customers of the instance above it gives every
+    /// sub-problem `(t / deepen_after)^deepen_power` times the iteration budget. Runs without
+    /// a time limit are unchanged.
+    pub deepen_after: f64,
+    /// The exponent of that growth (1: the iteration budget grows with the time budget).
+    pub deepen_power: f64,
     /// Also start from a savings solution of the sub-problem, keeping the better start.
     pub savings_start: bool,
     /// The local search on the starts and on the final solution.
@@ -573,6 +580,8 @@ impl Default for SisrParams {
             end_temperature: 0.03,
             run_cooling: 1.0,
             warm_up: 0.0,
+            deepen_after: 0.0,
+            deepen_power: 1.0,
             savings_start: false,
             local_search: true,
             neighbours: 20,

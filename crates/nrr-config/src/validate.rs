@@ -4,6 +4,12 @@
 use crate::sections::*;
 use crate::{ConfigError, SolverConfig};
 
+/// Largest `deepen_after` accepted, in seconds (about 31 years: any real budget).
+const MAX_DEEPEN_AFTER_S: f64 = 1e9;
+/// Largest `deepen_power` accepted (beyond it the iteration budget of a long run overflows
+/// any useful size).
+const MAX_DEEPEN_POWER: f64 = 4.0;
+
 /// Collects the first range violation, named by its dotted key.
 struct Check<'p> {
     prefix: &'p str,
@@ -241,6 +247,8 @@ fn validate_recreate(r: &RecreateConfig) -> Result<(), ConfigError> {
             c.non_negative("end_temperature", p.end_temperature)?;
             c.range("run_cooling", p.run_cooling, 0.0, 1.0)?;
             c.range("warm_up", p.warm_up, 0.0, 1.0)?;
+            c.range("deepen_after", p.deepen_after, 0.0, MAX_DEEPEN_AFTER_S)?;
+            c.range("deepen_power", p.deepen_power, 0.0, MAX_DEEPEN_POWER)?;
             c.at_least("neighbours", p.neighbours as u64, 1)?;
         }
         RecreateConfig::Pomo(p) => {
@@ -292,6 +300,13 @@ mod tests {
         assert!(e.contains("search.recreate.starts"), "{e}");
         let e = error_of(Preset::NrrHeuristic, "search.subgraphs.tolerance", "nan");
         assert!(e.contains("tolerance"), "{e}");
+        let e = error_of(Preset::NrrHeuristic, "search.recreate.deepen_after", "-60");
+        assert!(
+            e.contains("search.recreate.deepen_after") && e.contains("-60"),
+            "{e}"
+        );
+        let e = error_of(Preset::NrrHeuristic, "search.recreate.deepen_power", "5");
+        assert!(e.contains("[0, 4]"), "{e}");
     }
 
     #[test]

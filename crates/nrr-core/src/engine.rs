@@ -566,10 +566,15 @@ impl<'a> Run<'a> {
         self.stats.time_select += t.elapsed();
 
         let t = Instant::now();
+        let time_budget = self.stop.time_budget();
         let batch: Vec<SubProblem> = selection
             .chosen
             .iter()
-            .map(|&i| SubProblem::new(problem, state, &subgraphs[i]).with_progress(progress))
+            .map(|&i| {
+                SubProblem::new(problem, state, &subgraphs[i])
+                    .with_progress(progress)
+                    .with_time_budget(time_budget)
+            })
             .collect();
         let solutions = self
             .recreate

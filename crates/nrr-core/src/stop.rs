@@ -96,6 +96,25 @@ impl Stop {
         }
     }
 
+    /// The wall time that is the run's budget: the shortest time limit where there is no
+    /// iteration limit, `None` otherwise (with an iteration limit the iterations are the budget,
+    /// as in [`Stop::progress`], and a time limit beside it is a safety net).
+    ///
+    /// ```
+    /// use std::time::Duration;
+    /// use nrr_core::Stop;
+    ///
+    /// let minute = Duration::from_secs(60);
+    /// assert_eq!(Stop::Time(minute).time_budget(), Some(minute));
+    /// assert_eq!(Stop::any([Stop::Time(minute), Stop::Iterations(10)]).time_budget(), None);
+    /// ```
+    pub fn time_budget(&self) -> Option<Duration> {
+        match self.iteration_progress(0) {
+            Some(_) => None,
+            None => self.time_limit(),
+        }
+    }
+
     /// Whether the rule bounds the run by time or iterations (a run needs one of them or an
     /// interrupt to end).
     pub fn is_bounded(&self) -> bool {

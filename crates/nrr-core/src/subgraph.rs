@@ -3,6 +3,7 @@
 use crate::instance::{Instance, NodeId};
 use crate::solution::{Route, Solution, SolutionError};
 use crate::state::{Problem, TourId, WorkingSolution};
+use std::time::Duration;
 
 /// A sub-graph (SG): a set of whole tours of the current solution.
 #[derive(Debug, Clone, PartialEq, Eq, Hash)]
@@ -67,6 +68,8 @@ pub struct SubProblem {
     current: Solution,
     current_cost: f64,
     progress: f64,
+    time_budget: Option<Duration>,
+    instance_customers: usize,
 }
 
 impl SubProblem {
@@ -92,6 +95,8 @@ impl SubProblem {
             current: Solution::new(routes),
             current_cost,
             progress: 0.0,
+            time_budget: None,
+            instance_customers: problem.instance().num_customers(),
         }
     }
 
@@ -111,6 +116,28 @@ impl SubProblem {
     /// cool an annealing schedule over the whole run.
     pub fn progress(&self) -> f64 {
         self.progress
+    }
+
+    /// The same sub-problem, marked as cut in a run with this wall-time budget (`None`: a run
+    /// whose budget is not time, see [`Stop::time_budget`](crate::Stop::time_budget)); the
+    /// engine marks every sub-problem it hands to the recreate.
+    pub fn with_time_budget(mut self, budget: Option<Duration>) -> Self {
+        self.time_budget = budget;
+        self
+    }
+
+    /// The wall-time budget of the run this sub-problem was cut in: its time limit when it has
+    /// no iteration limit; `None` for a run with an iteration limit (which stays reproducible
+    /// whatever time limit stands beside it), a run without limits, and a sub-problem made
+    /// outside an engine run. Lets a recreate search deeper when the run is long.
+    pub fn time_budget(&self) -> Option<Duration> {
+        self.time_budget
+    }
+
+    /// Customers of the whole instance this sub-problem was cut from (with
+    /// [`Self::time_budget`], the time the run has per customer).
+    pub fn instance_customers(&self) -> usize {
+        self.instance_customers
     }
 
     /// The sub-instance (node 0 is the depot).

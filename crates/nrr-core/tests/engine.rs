@@ -397,3 +397,49 @@ fn engines_run_on_other_threads() {
         .unwrap();
     assert_eq!(costs[1], alone.cost);
 }
+
+#[test]
+fn sub_problems_carry_the_runs_time_budget() {
+    use std::sync::atomic::{AtomicBool, Ordering};
+    use std::sync::{Arc, Mutex};
+    use std::time::Duration;
+    /// Nearest-neighbour tours, recording the time budget of every sub-problem and raising the
+    /// interrupt flag after the first batch.
+    struct Records(Arc<Mutex<Vec<Option<Duration>>>>, Arc<AtomicBool>);
+    impl Recreate for Records {
+        fn name(&self) -> &str {
+            "records"
+        }
+        fn recreate(
+            &mut self,
+            batch: &[SubProblem],
+            deadline: Option<std::time::Instant>,
+            rng: &mut SolverRng,
+        ) -> Result<Vec<Solution>, StrategyError> {
+            let mut seen = self.0.lock().unwrap();
+            seen.extend(batch.iter().map(SubProblem::time_budget));
+            self.1.store(true, Ordering::Relaxed);
+            NearestNeighbour.recreate(batch, deadline, rng)
+        }
+    }
+    let problem = Problem::new(random_instance(40, 3));
+    let budgets = |stop: Stop| {
+        let seen = Arc::new(Mutex::new(Vec::new()));
+        let flag = Arc::new(AtomicBool::new(false));
+        engine(&problem, Box::new(Disjoint::default()))
+            .with_recreate(Box::new(Records(Arc::clone(&seen), Arc::clone(&flag))))
+            .with_stop(Stop::any([stop, Stop::Interrupt(flag)]))
+            .run()
+            .unwrap();
+        let seen = seen.lock().unwrap().clone();
+        assert!(!seen.is_empty());
+        seen
+    };
+    let hour = Duration::from_secs(3600);
+    // A time limit alone: every sub-problem carries it (the limit, not the clock).
+    assert!(budgets(Stop::Time(hour)).iter().all(|b| *b == Some(hour)));
+    // An iteration limit, alone or with a time limit beside it: no time budget.
+    assert!(budgets(Stop::Iterations(3)).iter().all(Option::is_none));
+    let both = Stop::any([Stop::Iterations(3), Stop::Time(hour)]);
+    assert!(budgets(both).iter().all(Option::is_none));
+}

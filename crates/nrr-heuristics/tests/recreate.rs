@@ -322,6 +322,43 @@ fn warm_up_shortens_the_early_sub_solves() {
 }
 
 #[test]
+fn deepening_grows_the_sub_solves_of_long_runs() {
+    let inst = random_instance(80, 40, 11, Metric::RoundedEuclidean, 6);
+    let start = start_solution(&inst, false, 11);
+    let subs = sub_problems(&inst, &start, 2, 5);
+    let solve = |sisr: SisrRecreate, budget: Option<Duration>, progress: f64| {
+        let batch: Vec<SubProblem> = subs
+            .iter()
+            .cloned()
+            .map(|s| s.with_progress(progress).with_time_budget(budget))
+            .collect();
+        let mut sisr = sisr;
+        sisr.recreate(&batch, None, &mut SolverRng::seed_from_u64(3))
+            .unwrap()
+    };
+    let secs = |s| Some(Duration::from_secs(s));
+    let fixed = |k| SisrRecreate::new().with_iterations(IterationBudget::Fixed(k));
+    // 50 s per thousand customers: 4 s for the 80 customers of the instance.
+    let after = Duration::from_secs(50);
+    let linear = || fixed(200).with_deepening(after, 1.0);
+    // No time limit, or a budget up to 4 s: the plain budget.
+    assert_eq!(solve(linear(), None, 0.5), solve(fixed(200), None, 0.5));
+    assert_eq!(solve(linear(), secs(2), 0.5), solve(fixed(200), None, 0.5));
+    assert_eq!(solve(linear(), secs(4), 0.5), solve(fixed(200), None, 0.5));
+    // 16 s: four times the budget; with power 0.5, twice.
+    assert_eq!(solve(linear(), secs(16), 0.5), solve(fixed(800), None, 0.5));
+    let root = fixed(200).with_deepening(after, 0.5);
+    assert_eq!(solve(root, secs(16), 0.5), solve(fixed(400), None, 0.5));
+    // It multiplies the warm-up's share: progress 0.25 of 0.5 is half of four times.
+    let both = linear().with_warm_up(0.5);
+    assert_eq!(solve(both, secs(16), 0.25), solve(fixed(400), None, 0.25));
+    // Off with a zero `after`.
+    let off = fixed(200).with_deepening(Duration::ZERO, 1.0);
+    assert_eq!(solve(off, secs(600), 0.5), solve(fixed(200), None, 0.5));
+    assert_ne!(solve(fixed(200), None, 0.5), solve(fixed(800), None, 0.5));
+}
+
+#[test]
 fn budgets_and_names() {
     assert_eq!(IterationBudget::Fixed(7).for_customers(100), 7);
     assert_eq!(IterationBudget::PerCustomer(2.5).for_customers(3), 8);

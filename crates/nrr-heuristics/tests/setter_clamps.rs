@@ -64,6 +64,15 @@ fn fractions_are_clamped_and_nan_counts_as_the_lower_bound() {
         sisr().with_run_cooling(f64::NAN),
         sisr().with_run_cooling(0.0),
     );
+    let after = std::time::Duration::from_secs(60);
+    same(
+        sisr().with_deepening(after, -1.0),
+        sisr().with_deepening(after, 0.0),
+    );
+    same(
+        sisr().with_deepening(after, f64::NAN),
+        sisr().with_deepening(after, 0.0),
+    );
 }
 
 #[test]

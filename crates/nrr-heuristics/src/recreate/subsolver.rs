@@ -9,7 +9,7 @@ use super::solve_batch;
 use nrr_core::{Instance, Recreate, Solution, SolverRng, StrategyError, SubProblem};
 use rand::Rng;
 use rand::seq::SliceRandom;
-use std::time::Instant;
+use std::time::{Duration, Instant};
 
 /// How many SISR iterations [`SisrRecreate`] runs per sub-problem.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -76,6 +76,8 @@ pub struct SisrRecreate {
     end_temperature: f64,
     run_cooling: f64,
     warm_up: f64,
+    deepen_after: Option<Duration>,
+    deepen_power: f64,
     savings_start: bool,
     local_search: bool,
     neighbours: usize,
@@ -95,6 +97,8 @@ impl Default for SisrRecreate {
             end_temperature: 0.03,
             run_cooling: 1.0,
             warm_up: 0.0,
+            deepen_after: None,
+            deepen_power: 1.0,
             savings_start: false,
             local_search: true,
             neighbours: 20,
@@ -205,6 +209,34 @@ impl SisrRecreate {
     fn budget_share(&self, progress: f64) -> f64 {
         if progress < self.warm_up {
             (progress / self.warm_up).max(WARM_UP_FLOOR)
+        } else {
+            1.0
+        }
+    }
+
+    /// Deeper sub-solves in long runs (default off). A run with a time budget of `T` on an
+    /// instance of `N` customers has `t = T / (N / 1000)` per thousand customers
+    /// ([`SubProblem::time_budget`], [`SubProblem::instance_customers`]); where `t` is above
+    /// `after`, every sub-problem gets `(t / after)^power` times the iteration budget, so a ten
+    /// times longer run anneals each SG ten times more slowly (power 1) instead of repeating the
+    /// same short anneal ten times as often. Runs without a time limit, and those with at most
+    /// `after` per thousand customers, are unchanged.
+    ///
+    /// A zero `after` turns it off; a negative `power` (or NaN) counts as 0.
+    pub fn with_deepening(mut self, after: Duration, power: f64) -> Self {
+        self.deepen_after = (!after.is_zero()).then_some(after);
+        self.deepen_power = power.max(0.0);
+        self
+    }
+
+    /// The factor on the iteration budget of `sub` (see [`SisrRecreate::with_deepening`]).
+    fn depth_factor(&self, sub: &SubProblem) -> f64 {
+        let (Some(after), Some(budget)) = (self.deepen_after, sub.time_budget()) else {
+            return 1.0;
+        };
+        let per_thousand = budget.as_secs_f64() * 1000.0 / sub.instance_customers().max(1) as f64;
+        if per_thousand > after.as_secs_f64() {
+            (per_thousand / after.as_secs_f64()).powf(self.deepen_power)
         } else {
             1.0
         }
@@ -436,7 +468,7 @@ impl Recreate for SisrRecreate {
         Ok(solve_batch(batch, rng, |sub, rng| {
             let progress = sub.progress();
             let scale = this.run_cooling.powf(progress);
-            let share = this.budget_share(progress);
+            let share = this.budget_share(progress) * this.depth_factor(sub);
             this.solve_scaled(
                 sub.instance(),
                 Some(sub.current()),
