@@ -136,7 +136,9 @@ pub const NRR_HEURISTIC_WARM_UP: f64 = 0.1;
 /// X-n1001-k43 at 300 s, one thread, seed 1, with 50 / 125 / 250 / 500 per customer: 0.72 /
 /// 0.38 / 0.28 / 0.32 %; X-n627-k43 with 50 / 250: 0.45 / 0.27 %. Scaled per customer of the
 /// instance, so runs of at most a minute per thousand customers (X at 30 s, Belgium at
-/// FILO2's times) keep the tuned budget.
+/// FILO2's times) keep the tuned budget. Seed 1, 2 threads: X-n502/627/801/936/1001 at 600 s
+/// 0.417 → 0.194 % mean gap; the 32 X instances with n ≥ 501 at FILO2's short-run times 0.493 →
+/// 0.453 % (`docs/experiments/2026-12-17-deepening.md`).
 pub const NRR_HEURISTIC_DEEPEN_AFTER_S: f64 = 60.0;
 
 /// SG size of `nrr`: the paper's `n_target = 100`.
