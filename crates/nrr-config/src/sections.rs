@@ -553,8 +553,8 @@ pub struct SisrParams {
     pub warm_up: f64,
     /// Deeper sub-solves in long runs, in seconds per thousand customers (0: off): a run with a
     /// time budget of `t` seconds per thousand customers of the instance above it gives every
-    /// sub-problem `(t / deepen_after)^deepen_power` times the iteration budget. Runs without
-    /// a time limit are unchanged.
+    /// sub-problem `(t / deepen_after)^deepen_power` times the iteration budget. Runs whose
+    /// budget is not time (no time limit, or an iteration limit beside it) are unchanged.
     pub deepen_after: f64,
     /// The exponent of that growth (1: the iteration budget grows with the time budget).
     pub deepen_power: f64,

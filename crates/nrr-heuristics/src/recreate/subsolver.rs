@@ -219,8 +219,9 @@ impl SisrRecreate {
     /// ([`SubProblem::time_budget`], [`SubProblem::instance_customers`]); where `t` is above
     /// `after`, every sub-problem gets `(t / after)^power` times the iteration budget, so a ten
     /// times longer run anneals each SG ten times more slowly (power 1) instead of repeating the
-    /// same short anneal ten times as often. Runs without a time limit, and those with at most
-    /// `after` per thousand customers, are unchanged.
+    /// same short anneal ten times as often. Runs whose budget is not time (no time limit, or
+    /// an iteration limit beside it), and those with at most `after` per thousand customers,
+    /// are unchanged.
     ///
     /// A zero `after` turns it off; a negative `power` (or NaN) counts as 0.
     pub fn with_deepening(mut self, after: Duration, power: f64) -> Self {
@@ -282,14 +283,14 @@ impl SisrRecreate {
     }
 
     /// [`SisrRecreate::solve`] with both temperatures multiplied by `temperature_scale` and
-    /// the iteration budget by `budget_share`.
+    /// the iteration budget by `budget_factor` (the warm-up share times the depth factor).
     fn solve_scaled(
         &self,
         instance: &Instance,
         start: Option<&Solution>,
         deadline: Option<Instant>,
         temperature_scale: f64,
-        budget_share: f64,
+        budget_factor: f64,
         rng: &mut SolverRng,
     ) -> Solution {
         let start = start.filter(|s| s.validate(instance).is_ok());
@@ -327,7 +328,7 @@ impl SisrRecreate {
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .expect("at least one start");
 
-        let iterations = (self.iterations.for_customers(n) as f64 * budget_share).ceil() as u64;
+        let iterations = (self.iterations.for_customers(n) as f64 * budget_factor).ceil() as u64;
         let mut best = cur.clone();
         if n >= 2 && iterations > 0 {
             let eps = 1e-9 * m.max_dist().max(1.0);
@@ -468,13 +469,13 @@ impl Recreate for SisrRecreate {
         Ok(solve_batch(batch, rng, |sub, rng| {
             let progress = sub.progress();
             let scale = this.run_cooling.powf(progress);
-            let share = this.budget_share(progress) * this.depth_factor(sub);
+            let budget_factor = this.budget_share(progress) * this.depth_factor(sub);
             this.solve_scaled(
                 sub.instance(),
                 Some(sub.current()),
                 deadline,
                 scale,
-                share,
+                budget_factor,
                 rng,
             )
         }))
