@@ -14,6 +14,10 @@ SG_FEATURES = [
 ]
 
 
+# `meta[3]` of `nrr sg-data --drive`: the scorer that chose the SGs of the labelled run.
+DRIVES = ["random", "potential", "nsf"]
+
+
 @dataclass
 class InstanceData:
     """The labelled SGs of one instance."""
@@ -26,7 +30,8 @@ class InstanceData:
     group: np.ndarray  # [S] labelled-iteration index
     target: np.ndarray  # [S] gain / cost per customer
     gain: np.ndarray  # [S] raw gain
-    inner_score: np.ndarray  # [S] the engine's potential score (with its noise)
+    inner_score: np.ndarray  # [S] the score the run's scorer (`--drive`) gave
+    drive: str  # that scorer: random, potential or nsf (data without the code: potential)
 
     def groups(self) -> list[np.ndarray]:
         """SG indices of each labelled iteration."""
@@ -47,6 +52,7 @@ def load_npz(path: str) -> InstanceData:
         target=(z["gain"] / z["cost_per_customer"]).astype(np.float32),
         gain=z["gain"],
         inner_score=z["inner_score"],
+        drive=DRIVES[int(z["meta"][3])] if len(z["meta"]) > 3 else "potential",
     )
 
 

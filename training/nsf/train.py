@@ -47,9 +47,10 @@ def capture(scores: np.ndarray, y: np.ndarray, k: int) -> float:
 
 
 def group_metrics(groups, k: int = 16) -> dict:
-    """groups: list of dicts with pred, y, potential (noiseless), engine (noisy potential)."""
+    """groups: list of dicts with pred, y, potential (noiseless) and drive (the scores of the
+    scorer that chose the SGs of the labelled run)."""
     out = {"spearman": [], "spearman_potential": [], "capture": [], "capture_potential": [],
-           "capture_engine_potential": [], "capture_random": []}
+           "capture_drive": [], "capture_random": []}
     for g in groups:
         y = g["y"]
         out["spearman"].append(spearman(g["pred"], y))
@@ -57,11 +58,12 @@ def group_metrics(groups, k: int = 16) -> dict:
         if len(y) > k:
             out["capture"].append(capture(g["pred"], y, k))
             out["capture_potential"].append(capture(g["potential"], y, k))
-            out["capture_engine_potential"].append(capture(g["engine"], y, k))
+            out["capture_drive"].append(capture(g["drive"], y, k))
             oracle = np.sort(y)[::-1][:k].sum()
             if oracle > 0:
                 out["capture_random"].append(float(k * y.mean() / oracle))
-    res = {key: float(np.nanmean(v)) if len(v) else float("nan") for key, v in out.items()}
+    # None (JSON null, which the Rust loader reads) where a metric has no defined value.
+    res = {key: float(np.nanmean(v)) if np.isfinite(v).any() else None for key, v in out.items()}
     res["groups"] = len(groups)
     res["groups_with_more_than_k"] = len(out["capture"])
     return res
@@ -86,17 +88,20 @@ def predict(model, inst, device):
 
 
 def evaluate(model, data, device) -> dict:
-    groups, err = [], []
+    groups, err, by_drive = [], [], {}
     pot_col = SG_FEATURES.index("potential")
     for inst in data:
         pred = predict(model, inst, device)
         err.append(pred - inst.target)
         for idx in inst.groups():
-            groups.append({"pred": pred[idx], "y": inst.target[idx],
-                           "potential": inst.sg_feat[idx, pot_col],
-                           "engine": inst.inner_score[idx]})
+            g = {"pred": pred[idx], "y": inst.target[idx], "potential": inst.sg_feat[idx, pot_col],
+                 "drive": inst.inner_score[idx]}
+            groups.append(g)
+            by_drive.setdefault(inst.drive, []).append(g)
     e = np.concatenate(err)
     res = group_metrics(groups)
+    # The same metrics on the states each driving scorer led to (e.g. random vs NSF runs).
+    res["by_drive"] = {d: group_metrics(gs) for d, gs in sorted(by_drive.items())}
     res["mae"] = float(np.abs(e).mean())
     res["mse"] = float((e ** 2).mean())
     return res
@@ -176,14 +181,19 @@ def main(argv=None):
             losses.append(float(loss))
         sched.step()
         metrics = evaluate(model, val, device)
-        line = (f"epoch {epoch + 1} loss {np.mean(losses):.4f} val mae {metrics['mae']:.3f} "
-                f"spearman {metrics['spearman']:.3f} (potential {metrics['spearman_potential']:.3f}) "
-                f"capture16 {metrics['capture']:.3f} (potential {metrics['capture_potential']:.3f}, "
-                f"engine {metrics['capture_engine_potential']:.3f}, random {metrics['capture_random']:.3f}) "
-                f"{time.time() - started:.0f} s")
+        def fmt(v):
+            return "n/a" if v is None else f"{v:.3f}"
+        m = {k: fmt(v) for k, v in metrics.items() if not isinstance(v, dict)}
+        line = (f"epoch {epoch + 1} loss {np.mean(losses):.4f} val mae {m['mae']} "
+                f"spearman {m['spearman']} (potential {m['spearman_potential']}) "
+                f"capture16 {m['capture']} (potential {m['capture_potential']}, "
+                f"drive {m['capture_drive']}, random {m['capture_random']}) "
+                f"{time.time() - started:.0f} s; by drive: "
+                + ", ".join(f"{d} {fmt(dm['spearman'])}/{fmt(dm['capture'])}/{fmt(dm['capture_drive'])}"
+                            for d, dm in metrics["by_drive"].items()))
         print(line, flush=True)
         print(line, file=log, flush=True)
-        key = metrics["spearman"]
+        key = -np.inf if metrics["spearman"] is None else metrics["spearman"]
         if key > best:
             best, best_metrics = key, dict(metrics, epoch=epoch + 1)
             torch.save({"config": config, "state_dict": model.state_dict()},

@@ -15,15 +15,15 @@ import numpy as np
 import onnxruntime as ort
 import torch
 
-from nsf import export, train
-from nsf.data import NODE_FEATURES, SG_FEATURES, load_folder
+from nsf import evaluate, export, train
+from nsf.data import DRIVES, NODE_FEATURES, SG_FEATURES, load_folder
 from nsf.train import capture, spearman
 
 MODELS = Path(__file__).resolve().parents[2] / "models"
 torch.set_num_threads(1)
 
 
-def fake_npz(path, rng, nodes=80, k=25, groups=3, sgs=20):
+def fake_npz(path, rng, nodes=80, k=25, groups=3, sgs=20, drive=None):
     members, offsets, feats, gain = [], [0], [], []
     for _ in range(groups * sgs):
         m = rng.choice(np.arange(1, nodes), size=rng.integers(5, 15), replace=False)
@@ -38,7 +38,8 @@ def fake_npz(path, rng, nodes=80, k=25, groups=3, sgs=20):
              group=np.repeat(np.arange(groups), sgs), iteration=np.repeat(np.arange(groups), sgs),
              members=np.array(members, dtype=np.int64), offsets=np.array(offsets, dtype=np.int64),
              gain=np.array(gain), cost_per_customer=np.ones(n), sg_cost=np.ones(n),
-             inner_score=rng.random(n), meta=np.array([nodes - 1, 50, 1]))
+             inner_score=rng.random(n),
+             meta=np.array([nodes - 1, 50, 1] + ([] if drive is None else [drive])))
 
 
 def test_metrics():
@@ -52,17 +53,26 @@ def test_train_and_export_parity():
     rng = np.random.default_rng(0)
     run = f"pytest-{uuid.uuid4().hex[:8]}"
     with tempfile.TemporaryDirectory() as tmp:
-        for i in range(5):
-            fake_npz(f"{tmp}/inst{i}.npz", rng)
-        assert len(load_folder(tmp)) == 5
+        for i in range(5):  # drive codes 0, 1, 2, 0 and none (data made before `--drive`)
+            fake_npz(f"{tmp}/inst{i}.npz", rng, drive=i % 3 if i < 4 else None)
+        data = load_folder(tmp)
+        assert [d.drive for d in data] == ["random", "potential", "nsf", "random", "potential"]
         train.main(["--data", tmp, "--run", run, "--epochs", "2", "--dim", "16",
                     "--layers", "2", "--hidden", "16", "--device", "cpu"])
         out = Path(tmp) / "models"
         try:
+            best = json.loads((Path(train.RUNS) / run / "metrics.json").read_text())["best"]
+            assert len(best["by_drive"]) == 1 and set(best["by_drive"]) <= set(DRIVES)
+            assert best["by_drive"][next(iter(best["by_drive"]))]["groups"] == best["groups"]
             export.main(["--run", run, "--name", "t", "--out", str(out)])
         finally:
             shutil.rmtree(Path(train.RUNS) / run, ignore_errors=True)
         check_fixture(out, "t")
+        # The export ranks the same SGs through onnxruntime, per drive: 3 groups per file.
+        res = evaluate.main(["--model", str(out / "nsf-t"), "--data", tmp])
+        assert res["all"]["groups"] == 15 and res["random"]["groups"] == 6
+        assert res["nsf"]["groups"] == 3 and res["potential"]["groups"] == 6
+        assert -1.0 <= res["all"]["spearman"] <= 1.0
 
 
 def check_fixture(folder: Path, name: str):

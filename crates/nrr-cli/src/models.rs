@@ -23,6 +23,17 @@ fn model_dirs(exe: Option<&Path>, env: Option<PathBuf>) -> Vec<PathBuf> {
     dirs
 }
 
+/// A configured model: a path prefix when `<model>.json` exists or it names a folder,
+/// otherwise a shipped model's name, found by [`find_model`] (the form
+/// [`nrr_config::Resources::with_model_finder`] takes).
+pub fn configured_model(model: &str) -> Result<PathBuf, String> {
+    let path = PathBuf::from(model);
+    if path.with_extension("json").is_file() || path.components().count() > 1 {
+        return Ok(path);
+    }
+    find_model(model).map_err(|e| format!("{e:#}"))
+}
+
 /// The prefix of the shipped model `name` (e.g. `pomo-n100`): the first of [`model_dirs`]
 /// holding `<name>.json`, or an error listing every place looked.
 pub fn find_model(name: &str) -> anyhow::Result<PathBuf> {

@@ -1,16 +1,18 @@
 //! `nrr sg-data`: training data for the neural scoring function.
 //!
-//! Runs a loop method on each instance for a fixed number of iterations and, every `--every`
-//! iterations, recreates **every** candidate SG with the method's own recreate step, recording
-//! the SG's features and the improvement achieved. One `.npz` per instance (format in
-//! `training/README.md`); an instance whose file exists is skipped, so a killed run resumes.
+//! Runs `nrr-heuristic` on each instance for a fixed number of iterations, its SGs chosen by the
+//! `--drive` scorer, and, every `--every` iterations, recreates **every** candidate SG with the
+//! method's own recreate step, recording the SG's features and the improvement achieved. One
+//! `.npz` per instance (format in `training/README.md`); an instance whose file exists is
+//! skipped, so a killed run resumes.
 
 use anyhow::{Context, bail};
 use ndarray::{Array1, ArrayView1, ArrayView2};
 use ndarray_npy::NpzWriter;
+use nrr_config::sections::{NsfParams, PotentialParams, ScorerConfig};
 use nrr_config::{NRR_HEURISTIC_SISR_PER_CUSTOMER, Preset, Resources};
 use nrr_core::{Problem, Recreate, Scorer, Stop};
-use nrr_heuristics::{IterationBudget, PotentialScorer, SisrRecreate};
+use nrr_heuristics::{IterationBudget, SisrRecreate};
 use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
 use nrr_neural::nsf::labels::{LabelSchedule, LabelledSgs, LabellingScorer};
 use std::path::{Path, PathBuf};
@@ -27,10 +29,20 @@ pub struct Args {
     #[arg(long, num_args = 1.., required = true)]
     instances: Vec<PathBuf>,
     /// The recreate method whose improvements are recorded: `sisr` (the sub-solver of
-    /// nrr-heuristic, its budget per customer; the engine runs nrr-heuristic with potential scores,
-    /// the scorer the shipped data was made with).
+    /// nrr-heuristic, its budget per customer).
     #[arg(long, default_value = "sisr")]
     recreate: String,
+    /// The scorer that chooses the SGs of the run being labelled (which solutions the labels
+    /// are taken in): `random` (nrr-heuristic's own), `potential`, or `nsf` (a learned model,
+    /// e.g. to label the states a learned scorer leads to).
+    #[arg(long, value_enum, default_value_t = Drive::Random)]
+    drive: Drive,
+    /// With `--drive nsf`: the model, a shipped name or a path prefix.
+    #[arg(long)]
+    nsf_model: Option<String>,
+    /// With `--drive nsf`: exploration noise, W · (std of the scores) · U[0, 1) per score.
+    #[arg(long)]
+    nsf_exploration: Option<f64>,
     /// Engine iterations per instance.
     #[arg(long, default_value_t = 60)]
     iterations: u64,
@@ -48,6 +60,53 @@ pub struct Args {
     out: PathBuf,
 }
 
+/// The scorers `--drive` names.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum Drive {
+    /// Uniform random scores (nrr-heuristic's scorer).
+    Random,
+    /// The hand-made potential score.
+    Potential,
+    /// A learned NSF model (`--nsf-model`, `--nsf-exploration`).
+    Nsf,
+}
+
+impl Drive {
+    /// The code stored in the data (`meta[3]`): 0 random, 1 potential, 2 NSF.
+    fn code(self) -> i64 {
+        match self {
+            Drive::Random => 0,
+            Drive::Potential => 1,
+            Drive::Nsf => 2,
+        }
+    }
+}
+
+impl Args {
+    /// The `--drive` scorer as a configuration section (NSF flags only with `--drive nsf`; its
+    /// values are checked when it is built).
+    fn drive_config(&self) -> anyhow::Result<ScorerConfig> {
+        if self.drive != Drive::Nsf && (self.nsf_model.is_some() || self.nsf_exploration.is_some())
+        {
+            bail!("--nsf-model and --nsf-exploration apply to --drive nsf only");
+        }
+        Ok(match self.drive {
+            Drive::Random => ScorerConfig::Random,
+            Drive::Potential => ScorerConfig::Potential(PotentialParams::default()),
+            Drive::Nsf => {
+                let mut params = NsfParams::default();
+                if let Some(model) = &self.nsf_model {
+                    params.model.clone_from(model);
+                }
+                if let Some(w) = self.nsf_exploration {
+                    params.exploration = w;
+                }
+                ScorerConfig::Nsf(params)
+            }
+        })
+    }
+}
+
 /// Runs `nrr sg-data`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     if args.recreate != "sisr" {
@@ -59,6 +118,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.iterations == 0 || args.every == 0 || args.max_groups == 0 {
         bail!("--iterations, --every and --max-groups must be at least 1");
     }
+    let drive = args.drive_config()?;
+    let resources = Resources::default().with_model_finder(crate::models::configured_model);
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
     nrr_data::check_writable(&args.out.join("probe.npz"))
@@ -82,7 +143,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let labeller: Box<dyn Recreate> = Box::new(SisrRecreate::default().with_iterations(
             IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
         ));
-        let inner: Box<dyn Scorer> = Box::new(PotentialScorer::default());
+        let inner: Box<dyn Scorer> = drive
+            .build(&resources)
+            .with_context(|| format!("the --drive scorer for {}", path.display()))?;
         let scorer = LabellingScorer::new(
             inner,
             labeller,
@@ -97,7 +160,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let error = scorer.error_slot();
         let engine = Preset::NrrHeuristic
             .config()
-            .engine(&problem, &Resources::default())?
+            .engine(&problem, &resources)?
             .with_scorer(Box::new(scorer))
             .with_stop(Stop::Iterations(args.iterations))
             .with_seed(args.seed);
@@ -106,7 +169,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             bail!("labelling {} failed: {e}", path.display());
         }
         let data = std::mem::take(&mut *sink.lock().unwrap_or_else(|e| e.into_inner()));
-        write_npz(&target, &problem, &graph, &data, args.seed)?;
+        let seed_and_drive = [args.seed as i64, args.drive.code()];
+        write_npz(&target, &problem, &graph, &data, seed_and_drive)?;
         let gains: f64 = data.gain.iter().sum();
         eprintln!(
             "{stem}: {} customers, {} SGs in {} labelled iterations, mean gain {:.1}, \
@@ -124,13 +188,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// Writes the arrays of one instance into `target` (through a temporary file, so that a
-/// killed run leaves no partial file under the final name).
+/// killed run leaves no partial file under the final name); `seed_and_drive` ends `meta`.
 fn write_npz(
     target: &Path,
     problem: &Problem,
     graph: &NodeGraph,
     data: &LabelledSgs,
-    seed: u64,
+    seed_and_drive: [i64; 2],
 ) -> anyhow::Result<()> {
     let dir = target.parent().unwrap_or(Path::new("."));
     let tmp = tempfile::NamedTempFile::new_in(dir)
@@ -177,7 +241,8 @@ fn write_npz(
     let meta = Array1::from(vec![
         inst.num_customers() as i64,
         i64::from(inst.capacity()),
-        seed as i64,
+        seed_and_drive[0],
+        seed_and_drive[1],
     ]);
     npz.add_array("meta", &meta).map_err(err)?;
     npz.finish().map_err(err)?;

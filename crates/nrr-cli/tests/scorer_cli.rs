@@ -106,4 +106,49 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
         .unwrap();
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("not supported"));
+
+    let out = nrr()
+        .args(["sg-data", "--instances", vrp.to_str().unwrap()])
+        .args(["--nsf-model", "nsf-sisr"])
+        .args(["--out", dir.path().to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("apply to --drive nsf only"));
+}
+
+#[test]
+fn sg_data_records_the_scores_of_the_drive_scorer() {
+    let vrp = shipped("X-n101-k25.vrp");
+    let inner_scores = |drive: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = nrr()
+            .args(["sg-data", "--instances", vrp.to_str().unwrap()])
+            .args(["--drive", drive])
+            .args(["--iterations", "3", "--every", "2", "--max-groups", "5"])
+            .args(["--out", dir.path().to_str().unwrap()])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(out.status.success(), "{err}");
+        let file = std::fs::File::open(dir.path().join("X-n101-k25.npz")).unwrap();
+        let mut npz = ndarray_npy::NpzReader::new(file).unwrap();
+        let scores: ndarray::Array1<f64> = npz.by_name("inner_score.npy").unwrap();
+        let meta: ndarray::Array1<i64> = npz.by_name("meta.npy").unwrap();
+        // n, capacity, seed, drive code
+        let drive_code = ["random", "potential", "nsf"]
+            .iter()
+            .position(|d| *d == drive)
+            .unwrap();
+        assert_eq!(meta.to_vec(), [100, 206, 1, drive_code as i64]);
+        scores.to_vec()
+    };
+    let random = inner_scores("random");
+    let potential = inner_scores("potential");
+    let nsf = inner_scores("nsf");
+    assert!(!random.is_empty());
+    assert!(random.iter().all(|s| (0.0..1.0).contains(s)), "{random:?}");
+    assert_ne!(random, potential);
+    assert_ne!(random, nsf);
+    assert_ne!(potential, nsf);
 }

@@ -246,6 +246,24 @@ fn potential(p: &PotentialParams) -> h::PotentialScorer {
         .with_half_life(p.half_life)
 }
 
+impl ScorerConfig {
+    /// The scorer this section describes, its values checked as [`SolverConfig::validate`]
+    /// checks them and its NSF model found and loaded through `resources`: what
+    /// [`SolverConfig::engine`] installs, for callers that wrap it in a scorer of their own
+    /// (e.g. `nrr sg-data`, which labels the SGs while this scorer drives the search).
+    ///
+    /// ```
+    /// use nrr_config::{Resources, sections::ScorerConfig};
+    /// let scorer = ScorerConfig::Random.build(&Resources::default())?;
+    /// assert_eq!(scorer.name(), "random");
+    /// # Ok::<(), nrr_config::ConfigError>(())
+    /// ```
+    pub fn build(&self, resources: &Resources) -> Result<Box<dyn Scorer + 'static>, ConfigError> {
+        crate::validate::validate_scorer(self)?;
+        build_scorer(self, resources)
+    }
+}
+
 fn build_scorer(
     c: &ScorerConfig,
     resources: &Resources,

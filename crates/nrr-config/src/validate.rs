@@ -145,6 +145,31 @@ fn validate_init(init: &InitConfig) -> Result<(), ConfigError> {
     Ok(())
 }
 
+/// The ranges of the `search.scorer` section (also checked by [`ScorerConfig::build`]).
+pub(crate) fn validate_scorer(scorer: &ScorerConfig) -> Result<(), ConfigError> {
+    let c = Check {
+        prefix: "search.scorer",
+    };
+    match scorer {
+        ScorerConfig::Random => {}
+        ScorerConfig::Potential(p) => {
+            c.non_negative("geometry_weight", p.geometry_weight)?;
+            c.non_negative("mix_weight", p.mix_weight)?;
+            c.non_negative("staleness_weight", p.staleness_weight)?;
+            c.non_negative("slack_weight", p.slack_weight)?;
+            c.non_negative("noise", p.noise)?;
+            c.positive("half_life", p.half_life)?;
+        }
+        ScorerConfig::Nsf(p) => {
+            c.non_negative("exploration", p.exploration)?;
+            if p.model.is_empty() {
+                return Err(invalid(c.key("model"), "must name a model".into()));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn validate_search(s: &SearchConfig) -> Result<(), ConfigError> {
     let c = Check {
         prefix: "search.subgraphs",
@@ -173,26 +198,7 @@ fn validate_search(s: &SearchConfig) -> Result<(), ConfigError> {
         SubGraphsConfig::TourKnn(_) => {}
         SubGraphsConfig::AddNn(p) => c.at_least("target", p.target as u64, 1)?,
     }
-    let c = Check {
-        prefix: "search.scorer",
-    };
-    match &s.scorer {
-        ScorerConfig::Random => {}
-        ScorerConfig::Potential(p) => {
-            c.non_negative("geometry_weight", p.geometry_weight)?;
-            c.non_negative("mix_weight", p.mix_weight)?;
-            c.non_negative("staleness_weight", p.staleness_weight)?;
-            c.non_negative("slack_weight", p.slack_weight)?;
-            c.non_negative("noise", p.noise)?;
-            c.positive("half_life", p.half_life)?;
-        }
-        ScorerConfig::Nsf(p) => {
-            c.non_negative("exploration", p.exploration)?;
-            if p.model.is_empty() {
-                return Err(invalid(c.key("model"), "must name a model".into()));
-            }
-        }
-    }
+    validate_scorer(&s.scorer)?;
     let c = Check {
         prefix: "search.selector",
     };

@@ -169,27 +169,46 @@ fn same_seed_same_solution() {
     assert_eq!(run(9), run(9));
 }
 
-#[test]
-fn sub_problems_carry_the_share_of_the_iterations_done() {
-    /// Records the progress of every sub-problem it gets, then recreates like
-    /// [`NearestNeighbour`].
-    struct Records(Vec<f64>);
-    impl Recreate for Records {
-        fn name(&self) -> &str {
-            "records"
-        }
-        fn recreate(
-            &mut self,
-            batch: &[SubProblem],
-            deadline: Option<std::time::Instant>,
-            rng: &mut SolverRng,
-        ) -> Result<Vec<Solution>, StrategyError> {
-            self.0.extend(batch.iter().map(SubProblem::progress));
-            NearestNeighbour.recreate(batch, deadline, rng)
+/// Records `what` of every sub-problem it gets, then recreates like [`NearestNeighbour`]; raises
+/// `done` (when given) after the first batch, to end a run that has no other limit.
+struct Records<T> {
+    seen: Vec<T>,
+    what: fn(&SubProblem) -> T,
+    done: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+}
+
+impl<T> Records<T> {
+    fn new(what: fn(&SubProblem) -> T) -> Self {
+        Self {
+            seen: Vec::new(),
+            what,
+            done: None,
         }
     }
+}
+
+impl<T: Send> Recreate for Records<T> {
+    fn name(&self) -> &str {
+        "records"
+    }
+    fn recreate(
+        &mut self,
+        batch: &[SubProblem],
+        deadline: Option<std::time::Instant>,
+        rng: &mut SolverRng,
+    ) -> Result<Vec<Solution>, StrategyError> {
+        self.seen.extend(batch.iter().map(self.what));
+        if let Some(done) = &self.done {
+            done.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        NearestNeighbour.recreate(batch, deadline, rng)
+    }
+}
+
+#[test]
+fn sub_problems_carry_the_share_of_the_iterations_done() {
     let problem = Problem::new(random_instance(60, 4));
-    let mut seen = Records(Vec::new());
+    let mut seen = Records::new(SubProblem::progress);
     // The time limit beside the iteration limit does not make progress depend on the clock.
     engine(&problem, Box::new(Multi::default().with_count(1)))
         .with_recreate(&mut seen)
@@ -199,7 +218,7 @@ fn sub_problems_carry_the_share_of_the_iterations_done() {
         ]))
         .run()
         .unwrap();
-    assert_eq!(seen.0, [0.0, 0.25, 0.5, 0.75]);
+    assert_eq!(seen.seen, [0.0, 0.25, 0.5, 0.75]);
 }
 
 #[test]
@@ -400,40 +419,21 @@ fn engines_run_on_other_threads() {
 
 #[test]
 fn sub_problems_carry_the_runs_time_budget() {
-    use std::sync::atomic::{AtomicBool, Ordering};
-    use std::sync::{Arc, Mutex};
+    use std::sync::Arc;
+    use std::sync::atomic::AtomicBool;
     use std::time::Duration;
-    /// Nearest-neighbour tours, recording the time budget of every sub-problem and raising the
-    /// interrupt flag after the first batch.
-    struct Records(Arc<Mutex<Vec<Option<Duration>>>>, Arc<AtomicBool>);
-    impl Recreate for Records {
-        fn name(&self) -> &str {
-            "records"
-        }
-        fn recreate(
-            &mut self,
-            batch: &[SubProblem],
-            deadline: Option<std::time::Instant>,
-            rng: &mut SolverRng,
-        ) -> Result<Vec<Solution>, StrategyError> {
-            let mut seen = self.0.lock().unwrap();
-            seen.extend(batch.iter().map(SubProblem::time_budget));
-            self.1.store(true, Ordering::Relaxed);
-            NearestNeighbour.recreate(batch, deadline, rng)
-        }
-    }
     let problem = Problem::new(random_instance(40, 3));
     let budgets = |stop: Stop| {
-        let seen = Arc::new(Mutex::new(Vec::new()));
-        let flag = Arc::new(AtomicBool::new(false));
+        let done = Arc::new(AtomicBool::new(false));
+        let mut records = Records::new(SubProblem::time_budget);
+        records.done = Some(Arc::clone(&done));
         engine(&problem, Box::new(Disjoint::default()))
-            .with_recreate(Box::new(Records(Arc::clone(&seen), Arc::clone(&flag))))
-            .with_stop(Stop::any([stop, Stop::Interrupt(flag)]))
+            .with_recreate(&mut records)
+            .with_stop(Stop::any([stop, Stop::Interrupt(done)]))
             .run()
             .unwrap();
-        let seen = seen.lock().unwrap().clone();
-        assert!(!seen.is_empty());
-        seen
+        assert!(!records.seen.is_empty());
+        records.seen
     };
     let hour = Duration::from_secs(3600);
     // A time limit alone: every sub-problem carries it (the limit, not the clock).

@@ -201,7 +201,7 @@ impl ConfigArgs {
 
     /// What the learned parts of `config` need: the backend and the model finder.
     pub fn resources(&self, config: &SolverConfig) -> anyhow::Result<Resources<'static>> {
-        let mut resources = Resources::default().with_model_finder(find_model);
+        let mut resources = Resources::default().with_model_finder(crate::models::configured_model);
         if config.uses_models() {
             let backend = self
                 .backend
@@ -212,16 +212,6 @@ impl ConfigArgs {
         }
         Ok(resources)
     }
-}
-
-/// A configured model: a path prefix when `<model>.json` exists or it names a folder,
-/// otherwise a shipped model's name, found by [`crate::models::find_model`].
-fn find_model(model: &str) -> Result<PathBuf, String> {
-    let path = PathBuf::from(model);
-    if path.with_extension("json").is_file() || path.components().count() > 1 {
-        return Ok(path);
-    }
-    crate::models::find_model(model).map_err(|e| format!("{e:#}"))
 }
 
 /// `value` as a TOML string literal (paths and numbers given to string keys stay strings).
