@@ -16,6 +16,8 @@ SG_FEATURES = [
 
 # `meta[3]` of `nrr sg-data --drive`: the scorer that chose the SGs of the labelled run.
 DRIVES = ["random", "potential", "nsf"]
+# `meta[4]` of `nrr sg-data --recreate`: the recreate step whose gains are the labels.
+RECREATES = ["sisr", "pomo"]
 
 
 @dataclass
@@ -32,6 +34,7 @@ class InstanceData:
     gain: np.ndarray  # [S] raw gain
     inner_score: np.ndarray  # [S] the score the run's scorer (`--drive`) gave
     drive: str  # that scorer: random, potential or nsf (data without the code: potential)
+    recreate: str  # the labelling recreate step: sisr or pomo (data without the code: sisr)
 
     def groups(self) -> list[np.ndarray]:
         """SG indices of each labelled iteration."""
@@ -53,6 +56,7 @@ def load_npz(path: str) -> InstanceData:
         gain=z["gain"],
         inner_score=z["inner_score"],
         drive=DRIVES[int(z["meta"][3])] if len(z["meta"]) > 3 else "potential",
+        recreate=RECREATES[int(z["meta"][4])] if len(z["meta"]) > 4 else "sisr",
     )
 
 
@@ -60,7 +64,12 @@ def load_folder(folder: str) -> list[InstanceData]:
     files = sorted(glob.glob(os.path.join(folder, "*.npz")))
     if not files:
         raise SystemExit(f"no .npz files in {folder} (make them with `nrr sg-data`)")
-    return [load_npz(f) for f in files]
+    data = [load_npz(f) for f in files]
+    kinds = sorted({d.recreate for d in data})
+    if len(kinds) > 1:
+        raise SystemExit(f"{folder} mixes labels of several recreate steps ({', '.join(kinds)}): "
+                         "one scorer per recreate method")
+    return data
 
 
 def split_by_instance(data: list[InstanceData], val_frac: float, seed: int):

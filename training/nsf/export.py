@@ -52,7 +52,6 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--run", required=True)
     ap.add_argument("--name", required=True)
-    ap.add_argument("--recreate", default="sisr")
     ap.add_argument("--out", default=MODELS)
     ap.add_argument("--training-command", default="")
     args = ap.parse_args(argv)
@@ -91,7 +90,7 @@ def main(argv=None):
     meta = {
         "name": args.name,
         "kind": "nsf",
-        "recreate": args.recreate,
+        "recreate": metrics.get("recreate", "sisr"),  # the labels' recreate step
         "files": {"encoder": enc_file, "head": head_file},
         "architecture": {"dim": d, "layers": config["layers"], "hidden": config["hidden"],
                          "k": k, "pooling": config["pooling"], "use_nodes": config["use_nodes"],

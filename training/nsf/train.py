@@ -199,6 +199,7 @@ def main(argv=None):
             torch.save({"config": config, "state_dict": model.state_dict()},
                        os.path.join(out, "best.pt"))
     summary = {"args": vars(args), "config": config, "best": best_metrics,
+               "recreate": data[0].recreate,
                "train_instances": [d.name for d in train], "val_instances": [d.name for d in val],
                "sgs": n_sgs, "seconds": time.time() - started, "device": str(device)}
     with open(os.path.join(out, "metrics.json"), "w") as f:

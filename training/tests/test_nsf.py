@@ -12,6 +12,7 @@ import uuid
 from pathlib import Path
 
 import numpy as np
+import pytest
 import onnxruntime as ort
 import torch
 
@@ -23,7 +24,7 @@ MODELS = Path(__file__).resolve().parents[2] / "models"
 torch.set_num_threads(1)
 
 
-def fake_npz(path, rng, nodes=80, k=25, groups=3, sgs=20, drive=None):
+def fake_npz(path, rng, nodes=80, k=25, groups=3, sgs=20, drive=None, recreate=None):
     members, offsets, feats, gain = [], [0], [], []
     for _ in range(groups * sgs):
         m = rng.choice(np.arange(1, nodes), size=rng.integers(5, 15), replace=False)
@@ -39,7 +40,8 @@ def fake_npz(path, rng, nodes=80, k=25, groups=3, sgs=20, drive=None):
              members=np.array(members, dtype=np.int64), offsets=np.array(offsets, dtype=np.int64),
              gain=np.array(gain), cost_per_customer=np.ones(n), sg_cost=np.ones(n),
              inner_score=rng.random(n),
-             meta=np.array([nodes - 1, 50, 1] + ([] if drive is None else [drive])))
+             meta=np.array([nodes - 1, 50, 1] + ([] if drive is None else [drive])
+                           + ([] if recreate is None else [recreate])))
 
 
 def test_metrics():
@@ -47,6 +49,17 @@ def test_metrics():
     assert capture(np.array([1.0, 2.0, 0.0, -1.0]), y, 2) == 1.0
     assert capture(np.array([0.0, 0.0, 1.0, 2.0]), y, 2) == 0.0
     assert abs(spearman(np.arange(5.0), np.arange(5.0)) - 1.0) < 1e-12
+
+
+def test_one_recreate_step_per_folder():
+    rng = np.random.default_rng(1)
+    with tempfile.TemporaryDirectory() as tmp:
+        fake_npz(f"{tmp}/a.npz", rng, drive=0, recreate=1)
+        fake_npz(f"{tmp}/b.npz", rng, drive=0, recreate=1)
+        assert [d.recreate for d in load_folder(tmp)] == ["pomo", "pomo"]
+        fake_npz(f"{tmp}/c.npz", rng, drive=0)  # no code: SISR labels
+        with pytest.raises(SystemExit, match="sisr"):
+            load_folder(tmp)
 
 
 def test_train_and_export_parity():
@@ -65,6 +78,7 @@ def test_train_and_export_parity():
             assert len(best["by_drive"]) == 1 and set(best["by_drive"]) <= set(DRIVES)
             assert best["by_drive"][next(iter(best["by_drive"]))]["groups"] == best["groups"]
             export.main(["--run", run, "--name", "t", "--out", str(out)])
+            assert json.loads((out / "nsf-t.json").read_text())["recreate"] == "sisr"
         finally:
             shutil.rmtree(Path(train.RUNS) / run, ignore_errors=True)
         check_fixture(out, "t")
@@ -94,6 +108,6 @@ def check_fixture(folder: Path, name: str):
 
 
 def test_committed_model_parity():
-    if not (MODELS / "nsf-sisr.json").exists():
-        return
-    check_fixture(MODELS, "sisr")
+    for name in ("sisr", "pomo"):
+        if (MODELS / f"nsf-{name}.json").exists():
+            check_fixture(MODELS, name)

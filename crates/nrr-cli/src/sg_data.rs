@@ -1,18 +1,20 @@
 //! `nrr sg-data`: training data for the neural scoring function.
 //!
-//! Runs `nrr-heuristic` on each instance for a fixed number of iterations, its SGs chosen by the
-//! `--drive` scorer, and, every `--every` iterations, recreates **every** candidate SG with the
-//! method's own recreate step, recording the SG's features and the improvement achieved. One
+//! Runs the method of the `--recreate` step (`nrr-heuristic` for SISR, `nrr` for POMO) on each
+//! instance for a fixed number of iterations, its SGs chosen by the `--drive` scorer, and, every
+//! `--every` iterations, recreates **every** candidate SG with the method's own recreate step,
+//! recording the SG's features and the improvement achieved. One
 //! `.npz` per instance (format in `training/README.md`); an instance whose file exists is
 //! skipped, so a killed run resumes.
 
 use anyhow::{Context, bail};
 use ndarray::{Array1, ArrayView1, ArrayView2};
 use ndarray_npy::NpzWriter;
-use nrr_config::sections::{NsfParams, PotentialParams, ScorerConfig};
+use nrr_config::sections::{NsfParams, PotentialParams, RecreateConfig, ScorerConfig};
 use nrr_config::{NRR_HEURISTIC_SISR_PER_CUSTOMER, Preset, Resources};
 use nrr_core::{Problem, Recreate, Scorer, Stop};
 use nrr_heuristics::{IterationBudget, SisrRecreate};
+use nrr_neural::BackendKind;
 use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
 use nrr_neural::nsf::labels::{LabelSchedule, LabelledSgs, LabellingScorer};
 use std::path::{Path, PathBuf};
@@ -28,10 +30,22 @@ pub struct Args {
     /// Instance files (`.vrp`), e.g. made by `nrr generate`; never the evaluation sets.
     #[arg(long, num_args = 1.., required = true)]
     instances: Vec<PathBuf>,
-    /// The recreate method whose improvements are recorded: `sisr` (the sub-solver of
-    /// nrr-heuristic, its budget per customer).
-    #[arg(long, default_value = "sisr")]
-    recreate: String,
+    /// The recreate method whose improvements are recorded, and the method that is run:
+    /// `sisr` (nrr-heuristic's sub-solver at its budget per customer, in an nrr-heuristic run)
+    /// or `pomo` (nrr's POMO model, in an nrr run).
+    #[arg(long, value_enum, default_value_t = Labeller::Sisr)]
+    recreate: Labeller,
+    /// With `--recreate pomo`: the POMO model, a shipped name or a path prefix
+    /// [default: nrr's, pomo-n100].
+    #[arg(long)]
+    pomo_model: Option<String>,
+    /// Inference backend of the learned parts (POMO, a `--drive nsf` model): tract (built in)
+    /// or onnxruntime [default: tract].
+    #[arg(long)]
+    backend: Option<BackendKind>,
+    /// ONNX Runtime library for `--backend onnxruntime` [default: $ORT_DYLIB_PATH].
+    #[arg(long)]
+    ort_lib: Option<PathBuf>,
     /// The scorer that chooses the SGs of the run being labelled (which solutions the labels
     /// are taken in): `random` (nrr-heuristic's own), `potential`, or `nsf` (a learned model,
     /// e.g. to label the states a learned scorer leads to).
@@ -58,6 +72,33 @@ pub struct Args {
     /// Output folder: one `<instance>.npz` per instance.
     #[arg(long)]
     out: PathBuf,
+}
+
+/// The recreate steps `--recreate` names.
+#[derive(clap::ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+enum Labeller {
+    /// The SISR sub-solver, in nrr-heuristic's loop.
+    Sisr,
+    /// The POMO construction model, in nrr's loop.
+    Pomo,
+}
+
+impl Labeller {
+    /// The method whose loop is run and whose recreate step labels.
+    fn preset(self) -> Preset {
+        match self {
+            Labeller::Sisr => Preset::NrrHeuristic,
+            Labeller::Pomo => Preset::Nrr,
+        }
+    }
+
+    /// The code stored in the data (`meta[4]`): 0 SISR, 1 POMO.
+    fn code(self) -> i64 {
+        match self {
+            Labeller::Sisr => 0,
+            Labeller::Pomo => 1,
+        }
+    }
 }
 
 /// The scorers `--drive` names.
@@ -105,21 +146,60 @@ impl Args {
             }
         })
     }
+
+    /// The labelling recreate step: SISR at nrr-heuristic's budget per customer (without the
+    /// warm-up and deepening of timed runs: the labelled run has an iteration budget), or nrr's
+    /// POMO recreate with `--pomo-model`.
+    fn labeller(&self, resources: &Resources) -> anyhow::Result<Box<dyn Recreate>> {
+        Ok(match self.recreate {
+            Labeller::Sisr => Box::new(SisrRecreate::default().with_iterations(
+                IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+            )),
+            Labeller::Pomo => {
+                let search = Preset::Nrr.config().search;
+                let Some(RecreateConfig::Pomo(mut params)) = search.map(|s| s.recreate) else {
+                    bail!("the nrr preset has no POMO recreate step");
+                };
+                if let Some(model) = &self.pomo_model {
+                    params.model.clone_from(model);
+                }
+                RecreateConfig::Pomo(params)
+                    .build(resources)
+                    .context("the --recreate pomo model")?
+            }
+        })
+    }
+
+    /// What the learned parts need: the backend (only resolved when one is used) and the
+    /// model finder.
+    fn resources(&self) -> anyhow::Result<Resources<'static>> {
+        let mut resources = Resources::default().with_model_finder(crate::models::configured_model);
+        let neural = self.recreate == Labeller::Pomo || self.drive == Drive::Nsf;
+        if !neural && (self.backend.is_some() || self.ort_lib.is_some()) {
+            bail!("--backend and --ort-lib apply to --recreate pomo or --drive nsf only");
+        }
+        if neural {
+            let backend = self
+                .backend
+                .unwrap_or_default()
+                .resolve(self.ort_lib.as_deref())
+                .context("choosing the inference backend")?;
+            resources = resources.with_backend(backend);
+        }
+        Ok(resources)
+    }
 }
 
 /// Runs `nrr sg-data`.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    if args.recreate != "sisr" {
-        bail!(
-            "--recreate {:?} is not supported; sisr is (POMO labels are not built yet)",
-            args.recreate
-        );
-    }
     if args.iterations == 0 || args.every == 0 || args.max_groups == 0 {
         bail!("--iterations, --every and --max-groups must be at least 1");
     }
+    if args.recreate != Labeller::Pomo && args.pomo_model.is_some() {
+        bail!("--pomo-model applies to --recreate pomo only");
+    }
     let drive = args.drive_config()?;
-    let resources = Resources::default().with_model_finder(crate::models::configured_model);
+    let resources = args.resources()?;
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
     nrr_data::check_writable(&args.out.join("probe.npz"))
@@ -140,9 +220,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let graph = NodeGraph::new(problem.instance(), DATA_K)
             .with_context(|| format!("node graph of {}", path.display()))?;
         let sink = Arc::new(Mutex::new(LabelledSgs::default()));
-        let labeller: Box<dyn Recreate> = Box::new(SisrRecreate::default().with_iterations(
-            IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
-        ));
+        let labeller = args.labeller(&resources)?;
         let inner: Box<dyn Scorer> = drive
             .build(&resources)
             .with_context(|| format!("the --drive scorer for {}", path.display()))?;
@@ -158,7 +236,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             sink.clone(),
         );
         let error = scorer.error_slot();
-        let engine = Preset::NrrHeuristic
+        let engine = args
+            .recreate
+            .preset()
             .config()
             .engine(&problem, &resources)?
             .with_scorer(Box::new(scorer))
@@ -169,8 +249,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             bail!("labelling {} failed: {e}", path.display());
         }
         let data = std::mem::take(&mut *sink.lock().unwrap_or_else(|e| e.into_inner()));
-        let seed_and_drive = [args.seed as i64, args.drive.code()];
-        write_npz(&target, &problem, &graph, &data, seed_and_drive)?;
+        let run_codes = [args.seed as i64, args.drive.code(), args.recreate.code()];
+        write_npz(&target, &problem, &graph, &data, run_codes)?;
         let gains: f64 = data.gain.iter().sum();
         eprintln!(
             "{stem}: {} customers, {} SGs in {} labelled iterations, mean gain {:.1}, \
@@ -188,13 +268,14 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 }
 
 /// Writes the arrays of one instance into `target` (through a temporary file, so that a
-/// killed run leaves no partial file under the final name); `seed_and_drive` ends `meta`.
+/// killed run leaves no partial file under the final name); `run_codes` (seed, drive,
+/// recreate) end `meta`.
 fn write_npz(
     target: &Path,
     problem: &Problem,
     graph: &NodeGraph,
     data: &LabelledSgs,
-    seed_and_drive: [i64; 2],
+    run_codes: [i64; 3],
 ) -> anyhow::Result<()> {
     let dir = target.parent().unwrap_or(Path::new("."));
     let tmp = tempfile::NamedTempFile::new_in(dir)
@@ -241,8 +322,9 @@ fn write_npz(
     let meta = Array1::from(vec![
         inst.num_customers() as i64,
         i64::from(inst.capacity()),
-        seed_and_drive[0],
-        seed_and_drive[1],
+        run_codes[0],
+        run_codes[1],
+        run_codes[2],
     ]);
     npz.add_array("meta", &meta).map_err(err)?;
     npz.finish().map_err(err)?;

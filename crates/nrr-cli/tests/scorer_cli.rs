@@ -99,22 +99,81 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("exists, skipped"));
     assert_eq!(std::fs::read(&file).unwrap(), bytes);
 
-    let out = nrr()
-        .args(["sg-data", "--instances", vrp.to_str().unwrap()])
-        .args(["--recreate", "pomo", "--out", dir.path().to_str().unwrap()])
-        .output()
-        .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("not supported"));
+    for (flags, message) in [
+        (
+            &["--nsf-model", "nsf-sisr"][..],
+            "apply to --drive nsf only",
+        ),
+        (
+            &["--pomo-model", "pomo-n50"][..],
+            "applies to --recreate pomo only",
+        ),
+        (
+            &["--backend", "tract"][..],
+            "apply to --recreate pomo or --drive nsf only",
+        ),
+        (
+            &["--recreate", "pomo", "--pomo-model", "/nonexistent/pomo-x"][..],
+            "/nonexistent/pomo-x.json",
+        ),
+    ] {
+        let out = nrr()
+            .args(["sg-data", "--instances", vrp.to_str().unwrap()])
+            .args(flags)
+            .args(["--out", dir.path().join("errors").to_str().unwrap()])
+            .output()
+            .unwrap();
+        assert!(!out.status.success(), "{flags:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(message), "{flags:?}: {err}");
+    }
+    assert!(!dir.path().join("errors/X-n101-k25.npz").exists());
+}
 
+/// Reads `arrays` of the `.npz` of `stem` in `dir`.
+fn npz_arrays<T: ndarray_npy::ReadableElement>(
+    dir: &std::path::Path,
+    stem: &str,
+    arrays: &[&str],
+) -> Vec<Vec<T>> {
+    let file = std::fs::File::open(dir.join(format!("{stem}.npz"))).unwrap();
+    let mut npz = ndarray_npy::NpzReader::new(file).unwrap();
+    arrays
+        .iter()
+        .map(|name| {
+            let a: ndarray::Array1<T> = npz.by_name(&format!("{name}.npy")).unwrap();
+            a.to_vec()
+        })
+        .collect()
+}
+
+#[test]
+fn sg_data_labels_pomo_recreations_in_an_nrr_run() {
+    let dir = tempfile::tempdir().unwrap();
+    let vrp = shipped("X-n101-k25.vrp");
     let out = nrr()
         .args(["sg-data", "--instances", vrp.to_str().unwrap()])
-        .args(["--nsf-model", "nsf-sisr"])
+        .args(["--recreate", "pomo", "--pomo-model", "pomo-n50"])
+        .args(["--iterations", "3", "--every", "1", "--max-groups", "2"])
         .args(["--out", dir.path().to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(!out.status.success());
-    assert!(String::from_utf8_lossy(&out.stderr).contains("apply to --drive nsf only"));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("in 2 labelled iterations"), "{err}");
+    let [meta] = &npz_arrays::<i64>(dir.path(), "X-n101-k25", &["meta"])[..] else {
+        unreachable!()
+    };
+    // n, capacity, seed, drive (random), recreate (POMO)
+    assert_eq!(meta, &[100, 206, 1, 0, 1]);
+    let floats = npz_arrays::<f64>(dir.path(), "X-n101-k25", &["gain", "sg_cost"]);
+    assert!(!floats[0].is_empty());
+    for (gain, cost) in floats[0].iter().zip(&floats[1]) {
+        assert!(
+            (0.0..=*cost).contains(gain),
+            "gain {gain} of an SG costing {cost}"
+        );
+    }
 }
 
 #[test]
@@ -131,17 +190,14 @@ fn sg_data_records_the_scores_of_the_drive_scorer() {
             .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(out.status.success(), "{err}");
-        let file = std::fs::File::open(dir.path().join("X-n101-k25.npz")).unwrap();
-        let mut npz = ndarray_npy::NpzReader::new(file).unwrap();
-        let scores: ndarray::Array1<f64> = npz.by_name("inner_score.npy").unwrap();
-        let meta: ndarray::Array1<i64> = npz.by_name("meta.npy").unwrap();
-        // n, capacity, seed, drive code
+        let meta = npz_arrays::<i64>(dir.path(), "X-n101-k25", &["meta"]).remove(0);
+        // n, capacity, seed, drive code, recreate code (SISR)
         let drive_code = ["random", "potential", "nsf"]
             .iter()
             .position(|d| *d == drive)
             .unwrap();
-        assert_eq!(meta.to_vec(), [100, 206, 1, drive_code as i64]);
-        scores.to_vec()
+        assert_eq!(meta, [100, 206, 1, drive_code as i64, 0]);
+        npz_arrays::<f64>(dir.path(), "X-n101-k25", &["inner_score"]).remove(0)
     };
     let random = inner_scores("random");
     let potential = inner_scores("potential");

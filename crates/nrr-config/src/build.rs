@@ -301,6 +301,24 @@ fn build_selector(c: &SelectorConfig) -> Box<dyn Selector + 'static> {
     }
 }
 
+impl RecreateConfig {
+    /// The recreate step this section describes, its values checked as
+    /// [`SolverConfig::validate`] checks them and its POMO model found and loaded through
+    /// `resources`: what [`SolverConfig::engine`] installs, for callers that run it outside the
+    /// loop (e.g. `nrr sg-data`, which recreates every candidate SG to label it).
+    ///
+    /// ```
+    /// use nrr_config::{Resources, sections::RecreateConfig, sections::SisrParams};
+    /// let recreate = RecreateConfig::Sisr(SisrParams::default()).build(&Resources::default())?;
+    /// assert_eq!(recreate.name(), "sisr");
+    /// # Ok::<(), nrr_config::ConfigError>(())
+    /// ```
+    pub fn build(&self, resources: &Resources) -> Result<Box<dyn Recreate + 'static>, ConfigError> {
+        crate::validate::validate_recreate(self)?;
+        build_recreate(self, resources)
+    }
+}
+
 fn build_recreate(
     c: &RecreateConfig,
     resources: &Resources,

@@ -232,7 +232,7 @@ fn validate_search(s: &SearchConfig) -> Result<(), ConfigError> {
     Ok(())
 }
 
-fn validate_recreate(r: &RecreateConfig) -> Result<(), ConfigError> {
+pub(crate) fn validate_recreate(r: &RecreateConfig) -> Result<(), ConfigError> {
     let c = Check {
         prefix: "search.recreate",
     };
