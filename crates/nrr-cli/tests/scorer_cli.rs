@@ -131,7 +131,7 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
 }
 
 /// Reads `arrays` of the `.npz` of `stem` in `dir`.
-fn npz_arrays<T: ndarray_npy::ReadableElement>(
+fn npz_arrays<T: ndarray_npy::ReadableElement + Clone>(
     dir: &std::path::Path,
     stem: &str,
     arrays: &[&str],
