@@ -1,6 +1,8 @@
 //! Where the binary finds its shipped models when no `--model` / `--nsf-model` is given.
 
-use anyhow::bail;
+use anyhow::{Context, bail};
+use nrr_config::Resources;
+use nrr_neural::BackendKind;
 use std::path::{Path, PathBuf};
 
 /// The environment variable naming a folder of models; when set, it is the only place looked.
@@ -21,6 +23,25 @@ fn model_dirs(exe: Option<&Path>, env: Option<PathBuf>) -> Vec<PathBuf> {
     }
     dirs.push(PathBuf::from("models"));
     dirs
+}
+
+/// The resources of a run: the shipped-model finder, and, when `neural` (the run uses a learned
+/// part), the `backend` resolved with the ONNX Runtime library `ort_lib` (the default backend,
+/// tract, when none is given).
+pub fn resources(
+    neural: bool,
+    backend: Option<BackendKind>,
+    ort_lib: Option<&Path>,
+) -> anyhow::Result<Resources<'static>> {
+    let resources = Resources::default().with_model_finder(configured_model);
+    if !neural {
+        return Ok(resources);
+    }
+    let backend = backend
+        .unwrap_or_default()
+        .resolve(ort_lib)
+        .context("choosing the inference backend")?;
+    Ok(resources.with_backend(backend))
 }
 
 /// A configured model: a path prefix when `<model>.json` exists or it names a folder,

@@ -173,20 +173,11 @@ impl Args {
     /// What the learned parts need: the backend (only resolved when one is used) and the
     /// model finder.
     fn resources(&self) -> anyhow::Result<Resources<'static>> {
-        let mut resources = Resources::default().with_model_finder(crate::models::configured_model);
         let neural = self.recreate == Labeller::Pomo || self.drive == Drive::Nsf;
         if !neural && (self.backend.is_some() || self.ort_lib.is_some()) {
             bail!("--backend and --ort-lib apply to --recreate pomo or --drive nsf only");
         }
-        if neural {
-            let backend = self
-                .backend
-                .unwrap_or_default()
-                .resolve(self.ort_lib.as_deref())
-                .context("choosing the inference backend")?;
-            resources = resources.with_backend(backend);
-        }
-        Ok(resources)
+        crate::models::resources(neural, self.backend, self.ort_lib.as_deref())
     }
 }
 

@@ -1,7 +1,7 @@
 //! The solver configuration of `nrr solve`: a preset (`--method`) or a file (`--config`),
 //! changed by the shorthand flags and by `--set KEY=VALUE`, in that order.
 
-use anyhow::{Context, bail};
+use anyhow::bail;
 use nrr_config::{Preset, Resources, SolverConfig};
 use nrr_neural::BackendKind;
 use std::path::{Path, PathBuf};
@@ -201,16 +201,7 @@ impl ConfigArgs {
 
     /// What the learned parts of `config` need: the backend and the model finder.
     pub fn resources(&self, config: &SolverConfig) -> anyhow::Result<Resources<'static>> {
-        let mut resources = Resources::default().with_model_finder(crate::models::configured_model);
-        if config.uses_models() {
-            let backend = self
-                .backend
-                .unwrap_or_default()
-                .resolve(self.ort_lib.as_deref())
-                .context("choosing the inference backend")?;
-            resources = resources.with_backend(backend);
-        }
-        Ok(resources)
+        crate::models::resources(config.uses_models(), self.backend, self.ort_lib.as_deref())
     }
 }
 
