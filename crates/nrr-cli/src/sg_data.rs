@@ -3,15 +3,14 @@
 //! Runs the method of the `--recreate` step (`nrr-heuristic` for SISR, `nrr` for POMO) on each
 //! instance for a fixed number of iterations, its SGs chosen by the `--drive` scorer, and, every
 //! `--every` iterations, recreates **every** candidate SG with the method's own recreate step,
-//! recording the SG's features and the improvement achieved. One
-//! `.npz` per instance (format in `training/README.md`); an instance whose file exists is
-//! skipped, so a killed run resumes.
+//! recording the SG's features and the improvement achieved. One `.npz` per instance (format
+//! in `training/README.md`); an instance whose file exists is skipped, so a killed run resumes.
 
 use anyhow::{Context, bail};
 use ndarray::{Array1, ArrayView1, ArrayView2};
 use ndarray_npy::NpzWriter;
 use nrr_config::sections::{NsfParams, PotentialParams, RecreateConfig, ScorerConfig};
-use nrr_config::{NRR_HEURISTIC_SISR_PER_CUSTOMER, Preset, Resources};
+use nrr_config::{NRR_HEURISTIC_SISR_PER_CUSTOMER, Preset, Resources, SolverConfig};
 use nrr_core::{Problem, Recreate, Scorer, Stop};
 use nrr_heuristics::{IterationBudget, SisrRecreate};
 use nrr_neural::BackendKind;
@@ -35,8 +34,8 @@ pub struct Args {
     /// or `pomo` (nrr's POMO model, in an nrr run).
     #[arg(long, value_enum, default_value_t = Labeller::Sisr)]
     recreate: Labeller,
-    /// With `--recreate pomo`: the POMO model, a shipped name or a path prefix
-    /// [default: nrr's, pomo-n100].
+    /// With `--recreate pomo`: the POMO model of the run and of its labels, a shipped name or
+    /// a path prefix [default: nrr's, pomo-n100].
     #[arg(long)]
     pomo_model: Option<String>,
     /// Inference backend of the learned parts (POMO, a `--drive nsf` model): tract (built in)
@@ -147,26 +146,36 @@ impl Args {
         })
     }
 
+    /// The method run: the preset of the `--recreate` step, its POMO model `--pomo-model`.
+    fn method(&self) -> SolverConfig {
+        let mut config = self.recreate.preset().config();
+        if let (Some(model), Some(search)) = (&self.pomo_model, config.search.as_mut())
+            && let RecreateConfig::Pomo(params) = &mut search.recreate
+        {
+            params.model.clone_from(model);
+        }
+        config
+    }
+
     /// The labelling recreate step: SISR at nrr-heuristic's budget per customer (without the
-    /// warm-up and deepening of timed runs: the labelled run has an iteration budget), or nrr's
-    /// POMO recreate with `--pomo-model`.
-    fn labeller(&self, resources: &Resources) -> anyhow::Result<Box<dyn Recreate>> {
+    /// warm-up and deepening of timed runs: the labelled run has an iteration budget), or the
+    /// POMO recreate of the run's `method`.
+    fn labeller(
+        &self,
+        method: &SolverConfig,
+        resources: &Resources,
+    ) -> anyhow::Result<Box<dyn Recreate>> {
         Ok(match self.recreate {
             Labeller::Sisr => Box::new(SisrRecreate::default().with_iterations(
                 IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
             )),
-            Labeller::Pomo => {
-                let search = Preset::Nrr.config().search;
-                let Some(RecreateConfig::Pomo(mut params)) = search.map(|s| s.recreate) else {
-                    bail!("the nrr preset has no POMO recreate step");
-                };
-                if let Some(model) = &self.pomo_model {
-                    params.model.clone_from(model);
-                }
-                RecreateConfig::Pomo(params)
-                    .build(resources)
-                    .context("the --recreate pomo model")?
-            }
+            Labeller::Pomo => method
+                .search
+                .as_ref()
+                .context("the nrr preset has no loop")?
+                .recreate
+                .build(resources)
+                .context("the --recreate pomo model")?,
         })
     }
 
@@ -191,6 +200,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let drive = args.drive_config()?;
     let resources = args.resources()?;
+    let method = args.method();
     std::fs::create_dir_all(&args.out)
         .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
     nrr_data::check_writable(&args.out.join("probe.npz"))
@@ -211,7 +221,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let graph = NodeGraph::new(problem.instance(), DATA_K)
             .with_context(|| format!("node graph of {}", path.display()))?;
         let sink = Arc::new(Mutex::new(LabelledSgs::default()));
-        let labeller = args.labeller(&resources)?;
+        let labeller = args.labeller(&method, &resources)?;
         let inner: Box<dyn Scorer> = drive
             .build(&resources)
             .with_context(|| format!("the --drive scorer for {}", path.display()))?;
@@ -227,10 +237,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             sink.clone(),
         );
         let error = scorer.error_slot();
-        let engine = args
-            .recreate
-            .preset()
-            .config()
+        let engine = method
             .engine(&problem, &resources)?
             .with_scorer(Box::new(scorer))
             .with_stop(Stop::Iterations(args.iterations))
