@@ -21,8 +21,8 @@ use nrr_core::{
 };
 use nrr_data::{Distribution, GeneratorConfig, generate};
 use nrr_heuristics::{
-    AdjacencySubGraphs, BestInsertion, IterationBudget, Savings, SisrRecreate, SweepSubGraphs,
-    TourKnn,
+    AdjacencyParams, AdjacencySubGraphs, BestInsertion, IterationBudget, Savings, SisrParams,
+    SisrRecreate, SweepSgParams, SweepSubGraphs, TourKnn,
 };
 use rand::SeedableRng;
 use std::hint::black_box;
@@ -85,11 +85,23 @@ fn subgraphs(c: &mut Criterion) {
     let builders: Vec<(&str, Box<dyn SubGraphBuilder>)> = vec![
         (
             "adjacency_200",
-            Box::new(AdjacencySubGraphs::default().with_target(NRR_HEURISTIC_SG_TARGET)),
+            Box::new(
+                AdjacencySubGraphs::new(AdjacencyParams {
+                    target: NRR_HEURISTIC_SG_TARGET,
+                    ..AdjacencyParams::default()
+                })
+                .expect("valid parameters"),
+            ),
         ),
         (
             "sweep_disjoint_200",
-            Box::new(SweepSubGraphs::default().with_target(NRR_HEURISTIC_SG_TARGET)),
+            Box::new(
+                SweepSubGraphs::new(SweepSgParams {
+                    target: NRR_HEURISTIC_SG_TARGET,
+                    ..SweepSgParams::default()
+                })
+                .expect("valid parameters"),
+            ),
         ),
         ("sweep_disjoint_100", Box::new(SweepSubGraphs::default())),
         ("tour_knn_8", Box::new(TourKnn::default())),
@@ -114,9 +126,11 @@ fn recreate(c: &mut Criterion) {
         .expect("at least one SG");
     let sub = [SubProblem::new(&problem, &state, sg)];
     let mut group = configure(c, "recreate_sg100");
-    let mut sisr = SisrRecreate::default().with_iterations(IterationBudget::PerCustomer(
-        NRR_HEURISTIC_SISR_PER_CUSTOMER,
-    ));
+    let mut sisr = SisrRecreate::new(SisrParams {
+        iterations: IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+        ..SisrParams::default()
+    })
+    .expect("valid parameters");
     let mut insertion = BestInsertion::default();
     let mut r = rng();
     group.bench_function(format!("sisr_{}_customers", sg.num_customers()), |b| {

@@ -12,7 +12,7 @@ use ndarray_npy::NpzWriter;
 use nrr_config::sections::{NsfParams, PotentialParams, RecreateConfig, ScorerConfig};
 use nrr_config::{NRR_HEURISTIC_SISR_PER_CUSTOMER, Preset, Resources, SolverConfig};
 use nrr_core::{Problem, Recreate, Scorer, Stop};
-use nrr_heuristics::{IterationBudget, SisrRecreate};
+use nrr_heuristics::{IterationBudget, SisrParams, SisrRecreate};
 use nrr_neural::BackendKind;
 use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
 use nrr_neural::nsf::labels::{LabelSchedule, LabelledSgs, LabellingScorer};
@@ -166,9 +166,10 @@ impl Args {
         resources: &Resources,
     ) -> anyhow::Result<Box<dyn Recreate>> {
         Ok(match self.recreate {
-            Labeller::Sisr => Box::new(SisrRecreate::default().with_iterations(
-                IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
-            )),
+            Labeller::Sisr => Box::new(SisrRecreate::new(SisrParams {
+                iterations: IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+                ..SisrParams::default()
+            })?),
             Labeller::Pomo => method
                 .search
                 .as_ref()

@@ -4,12 +4,11 @@ use crate::sections::*;
 use crate::{ConfigError, SolverConfig};
 use nrr_core::select;
 use nrr_core::{
-    Acceptance, Engine, InitialSolution, Observer, Problem, Recreate, Restart, RunResult, Scorer,
-    Selector, Stop, SubGraphBuilder, construct,
+    Acceptance, Engine, InitialSolution, Observer, Problem, Recreate, RunResult, Scorer, Selector,
+    Stop, SubGraphBuilder, construct,
 };
 use nrr_heuristics::{self as h, accept};
 use std::path::PathBuf;
-use std::time::Duration;
 
 /// A function from a configured model name to the path prefix of its files.
 type FindModel<'r> = dyn Fn(&str) -> Result<PathBuf, String> + 'r;
@@ -77,7 +76,7 @@ impl SolverConfig {
     /// The initial-solution strategy.
     pub fn initial(&self) -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
         self.validate()?;
-        Ok(build_init(&self.init))
+        build_init(&self.init)
     }
 
     /// The engine of the loop, without stop rule, seed or observers; a
@@ -91,21 +90,14 @@ impl SolverConfig {
     ) -> Result<Engine<'a>, ConfigError> {
         self.validate()?;
         let search = self.search.as_ref().ok_or(ConfigError::NoSearch)?;
-        let restart = search.restart.as_ref().map(|r| Restart {
-            after: r.after,
-            from: match r.from {
-                RestartFrom::Best => nrr_core::RestartFrom::Best,
-                RestartFrom::Fresh => nrr_core::RestartFrom::Fresh,
-            },
-        });
         Ok(Engine::new(problem)
-            .with_init(build_init(&self.init))
-            .with_subgraphs(build_subgraphs(&search.subgraphs))
+            .with_init(build_init(&self.init)?)
+            .with_subgraphs(build_subgraphs(&search.subgraphs)?)
             .with_scorer(build_scorer(&search.scorer, resources)?)
-            .with_selector(build_selector(&search.selector))
+            .with_selector(build_selector(&search.selector)?)
             .with_recreate(build_recreate(&search.recreate, resources)?)
-            .with_acceptance(build_acceptance(&search.acceptance))
-            .with_restart(restart)
+            .with_acceptance(build_acceptance(&search.acceptance)?)
+            .with_restart(search.restart)
             .with_tabu_tenure(search.tabu_tenure))
     }
 
@@ -130,120 +122,58 @@ impl SolverConfig {
     }
 }
 
-fn build_init(init: &InitConfig) -> Box<dyn InitialSolution + 'static> {
-    let search =
-        |ls: &LocalSearchParams| h::GranularSearch::default().with_neighbours(ls.neighbours);
-    let one = |c: &Construction| -> Box<dyn InitialSolution + 'static> {
-        match &init.local_search {
-            Some(ls) => Box::new(h::Improved::new(construction(c)).with_search(search(ls))),
-            None => construction(c),
-        }
+fn build_init(init: &InitConfig) -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
+    let search = |ls: &GranularParams| h::GranularSearch::new(*ls);
+    let one = |c: &Construction| -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
+        Ok(match &init.local_search {
+            Some(ls) => Box::new(h::Improved::new(construction(c)?).with_search(search(ls)?)),
+            None => construction(c)?,
+        })
     };
     // Savings with several radial weights: the cheapest of them, each improved.
-    let improved = |c: &Construction| -> Box<dyn InitialSolution + 'static> {
+    let improved = |c: &Construction| -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
         match c {
             Construction::Savings(p) if p.mu.values().len() > 1 => {
-                let each = p.mu.values().into_iter().map(|mu| {
-                    one(&Construction::Savings(SavingsParams {
-                        mu: RadialWeights::One(mu),
-                        ..p.clone()
-                    }))
-                });
-                Box::new(h::Cheapest::new(each.collect()))
+                let each = h::Savings::new(p.clone())?
+                    .split_weights()
+                    .into_iter()
+                    .map(|s| one(&Construction::Savings(s.params().clone())));
+                Ok(Box::new(h::Cheapest::new(each.collect::<Result<_, _>>()?)))
             }
             _ => one(c),
         }
     };
-    let built = match &init.alternative {
-        Some(a) => Box::new(
-            h::Alternative::new(improved(&init.construction), improved(&a.construction))
-                .with_within(a.within),
-        ),
-        None => improved(&init.construction),
+    let built: Box<dyn InitialSolution + 'static> = match &init.alternative {
+        Some(a) => Box::new(h::Alternative::new(
+            improved(&init.construction)?,
+            improved(&a.construction)?,
+            a.params,
+        )?),
+        None => improved(&init.construction)?,
     };
-    match &init.fewer_routes {
+    Ok(match &init.fewer_routes {
         Some(f) => Box::new(
-            h::FewerRoutes::new(built)
-                .with_search(search(
-                    init.local_search
-                        .as_ref()
-                        .unwrap_or(&LocalSearchParams::default()),
-                ))
-                .with_steps_per_customer(f.steps_per_customer)
-                .with_max_increase(f.max_increase),
+            h::FewerRoutes::new(built, *f)?
+                .with_search(search(&init.local_search.unwrap_or_default())?),
         ),
         None => built,
-    }
+    })
 }
 
-fn construction(c: &Construction) -> Box<dyn InitialSolution + 'static> {
-    match c {
-        Construction::Savings(p) => Box::new(savings(p)),
-        Construction::Sweep(p) => Box::new(sweep(p)),
-    }
+fn construction(c: &Construction) -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
+    Ok(match c {
+        Construction::Savings(p) => Box::new(h::Savings::new(p.clone())?),
+        Construction::Sweep(p) => Box::new(h::Sweep::new(*p)),
+    })
 }
 
-fn savings(p: &SavingsParams) -> h::Savings {
-    // Several weights are split into one savings each by `build_init`.
-    let s = h::Savings::default()
-        .with_lambda(p.lambda)
-        .with_mu(p.mu.values().first().copied().unwrap_or(0.0));
-    match p.neighbours {
-        Some(k) => s.with_neighbours(k),
-        None => s,
-    }
-}
-
-fn sweep(p: &SweepParams) -> h::Sweep {
-    h::Sweep::default()
-        .with_direction(match p.direction {
-            Direction::Forward => h::SweepDirection::Forward,
-            Direction::Backward => h::SweepDirection::Backward,
-            Direction::Both => h::SweepDirection::Both,
-        })
-        .with_two_opt(p.two_opt)
-}
-
-fn build_subgraphs(c: &SubGraphsConfig) -> Box<dyn SubGraphBuilder + 'static> {
-    match c {
-        SubGraphsConfig::Sweep(p) => Box::new(
-            h::SweepSubGraphs::default()
-                .with_target(p.target)
-                .with_tolerance(p.tolerance)
-                .with_disjoint(p.disjoint)
-                .with_starts(p.starts)
-                .with_min_tours(p.min_tours)
-                .with_max_share(p.max_share)
-                .with_max_customers(p.max_customers.unwrap_or(usize::MAX)),
-        ),
-        SubGraphsConfig::Adjacency(p) => Box::new(
-            h::AdjacencySubGraphs::default()
-                .with_target(p.target)
-                .with_tolerance(p.tolerance)
-                .with_min_tours(p.min_tours)
-                .with_max_share(p.max_share)
-                .with_max_customers(p.max_customers.unwrap_or(usize::MAX))
-                .with_links(p.links),
-        ),
-        SubGraphsConfig::TourKnn(p) => Box::new(h::TourKnn::default().with_k(p.k)),
-        SubGraphsConfig::AddNn(p) => Box::new(h::AddNn::default().with_target(p.target).with_rule(
-            match p.rule {
-                AddNnRule::Closest => h::AddNnRule::Closest,
-                AddNnRule::ReferenceK => h::AddNnRule::ReferenceK,
-            },
-        )),
-    }
-}
-
-fn potential(p: &PotentialParams) -> h::PotentialScorer {
-    h::PotentialScorer::default()
-        .with_geometry_weight(p.geometry_weight)
-        .with_mix_weight(p.mix_weight)
-        .with_staleness_weight(p.staleness_weight)
-        .with_slack_weight(p.slack_weight)
-        .with_noise(p.noise)
-        .with_fresh_window(p.fresh_window)
-        .with_half_life(p.half_life)
+fn build_subgraphs(c: &SubGraphsConfig) -> Result<Box<dyn SubGraphBuilder + 'static>, ConfigError> {
+    Ok(match c {
+        SubGraphsConfig::Sweep(p) => Box::new(h::SweepSubGraphs::new(p.clone())?),
+        SubGraphsConfig::Adjacency(p) => Box::new(h::AdjacencySubGraphs::new(p.clone())?),
+        SubGraphsConfig::TourKnn(p) => Box::new(h::TourKnn::new(*p)),
+        SubGraphsConfig::AddNn(p) => Box::new(h::AddNn::new(*p)?),
+    })
 }
 
 impl ScorerConfig {
@@ -270,13 +200,13 @@ fn build_scorer(
 ) -> Result<Box<dyn Scorer + 'static>, ConfigError> {
     Ok(match c {
         ScorerConfig::Random => Box::new(h::RandomScorer),
-        ScorerConfig::Potential(p) => Box::new(potential(p)),
+        ScorerConfig::Potential(p) => Box::new(h::PotentialScorer::new(p.clone())?),
         #[cfg(feature = "neural")]
         ScorerConfig::Nsf(p) => {
             let model = resources.load("NSF model", &p.model, |path, backend| {
                 nrr_neural::NsfModel::load(path, backend)
             })?;
-            Box::new(nrr_neural::NsfScorer::new(model).with_exploration(p.exploration))
+            Box::new(nrr_neural::NsfScorer::new(model, p.clone())?)
         }
         #[cfg(not(feature = "neural"))]
         ScorerConfig::Nsf(_) => {
@@ -286,19 +216,13 @@ fn build_scorer(
     })
 }
 
-fn build_selector(c: &SelectorConfig) -> Box<dyn Selector + 'static> {
-    match *c {
+fn build_selector(c: &SelectorConfig) -> Result<Box<dyn Selector + 'static>, ConfigError> {
+    Ok(match c {
         SelectorConfig::Greedy => Box::new(select::Greedy),
-        SelectorConfig::Sampling { temperature } => {
-            Box::new(select::Sampling::default().with_temperature(temperature))
-        }
-        SelectorConfig::Multi { count, temperature } => Box::new(
-            select::Multi::default()
-                .with_count(count)
-                .with_temperature(temperature),
-        ),
-        SelectorConfig::Disjoint { max } => Box::new(select::Disjoint::default().with_max(max)),
-    }
+        SelectorConfig::Sampling(p) => Box::new(select::Sampling::new(p.clone())?),
+        SelectorConfig::Multi(p) => Box::new(select::Multi::new(p.clone())?),
+        SelectorConfig::Disjoint(p) => Box::new(select::Disjoint::new(p.clone())?),
+    })
 }
 
 impl RecreateConfig {
@@ -324,48 +248,14 @@ fn build_recreate(
     resources: &Resources,
 ) -> Result<Box<dyn Recreate + 'static>, ConfigError> {
     Ok(match c {
-        RecreateConfig::BestInsertion(p) => {
-            Box::new(h::BestInsertion::default().with_order(match p.order {
-                InsertionOrder::Random => h::InsertionOrder::Random,
-                InsertionOrder::FarthestFirst => h::InsertionOrder::FarthestFirst,
-            }))
-        }
-        RecreateConfig::Sisr(p) => Box::new(
-            h::SisrRecreate::default()
-                .with_iterations(match p.iterations {
-                    Iterations::Fixed(n) => h::IterationBudget::Fixed(n),
-                    Iterations::PerCustomer(x) => h::IterationBudget::PerCustomer(x),
-                })
-                .with_avg_removed(p.avg_removed)
-                .with_max_string_len(p.max_string_len)
-                .with_string_share(p.string_share)
-                .with_split_rate(p.split_rate)
-                .with_split_depth(p.split_depth)
-                .with_blink_rate(p.blink_rate)
-                .with_temperatures(p.start_temperature, p.end_temperature)
-                .with_run_cooling(p.run_cooling)
-                .with_warm_up(p.warm_up)
-                .with_deepening(Duration::from_secs_f64(p.deepen_after), p.deepen_power)
-                .with_savings_start(p.savings_start)
-                .with_local_search(p.local_search)
-                .with_neighbours(p.neighbours),
-        ),
+        RecreateConfig::BestInsertion(p) => Box::new(h::BestInsertion::new(*p)),
+        RecreateConfig::Sisr(p) => Box::new(h::SisrRecreate::new(p.clone())?),
         #[cfg(feature = "neural")]
         RecreateConfig::Pomo(p) => {
             let model = resources.load("POMO model", &p.model, |path, backend| {
                 nrr_neural::PomoModel::load(path, backend)
             })?;
-            let mut r = nrr_neural::PomoRecreate::new(model)
-                .with_augmentation(p.augment)
-                .with_polish(p.polish)
-                .with_batch_rollouts(p.batch_rollouts);
-            if let Some(k) = p.starts {
-                r = r.with_starts(k);
-            }
-            if let Some(n) = p.samples {
-                r = r.sampling(n);
-            }
-            Box::new(r)
+            Box::new(nrr_neural::PomoRecreate::new(model, p.clone())?)
         }
         #[cfg(not(feature = "neural"))]
         RecreateConfig::Pomo(_) => {
@@ -377,90 +267,34 @@ fn build_recreate(
     })
 }
 
-fn build_acceptance(c: &AcceptanceConfig) -> Box<dyn Acceptance + 'static> {
-    match *c {
-        AcceptanceConfig::SimulatedAnnealing { initial, final_ } => Box::new(
-            accept::SimulatedAnnealing::default()
-                .with_initial(initial)
-                .with_final(final_),
-        ),
+fn build_acceptance(c: &AcceptanceConfig) -> Result<Box<dyn Acceptance + 'static>, ConfigError> {
+    Ok(match c {
+        AcceptanceConfig::SimulatedAnnealing(p) => Box::new(accept::SimulatedAnnealing::new(*p)?),
         AcceptanceConfig::HillClimbing => Box::new(accept::HillClimbing),
-        AcceptanceConfig::Threshold { initial } => {
-            Box::new(accept::ThresholdAccepting::default().with_initial(initial))
-        }
-    }
+        AcceptanceConfig::Threshold(p) => Box::new(accept::ThresholdAccepting::new(*p)?),
+    })
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// The configured defaults are the strategies' own defaults (so a section that names only
-    /// its kind means what the strategy's documentation says).
+    /// Every section built from its defaults is the strategy's own default (the parameter
+    /// types are the strategies', so this holds by construction; the test guards the
+    /// sections that add a layer, like the alternative's table).
     #[test]
-    fn section_defaults_are_the_strategy_defaults() {
-        let same = |a: &dyn std::fmt::Debug, b: &dyn std::fmt::Debug| {
-            assert_eq!(format!("{a:?}"), format!("{b:?}"));
-        };
-        same(&savings(&SavingsParams::default()), &h::Savings::default());
-        same(&sweep(&SweepParams::default()), &h::Sweep::default());
-        same(
-            &h::GranularSearch::default().with_neighbours(LocalSearchParams::default().neighbours),
-            &h::GranularSearch::default(),
-        );
-        same(
-            &potential(&PotentialParams::default()),
-            &h::PotentialScorer::default(),
-        );
-        let sg = SweepSubGraphsParams::default();
-        let built = h::SweepSubGraphs::default()
-            .with_target(sg.target)
-            .with_tolerance(sg.tolerance)
-            .with_disjoint(sg.disjoint)
-            .with_starts(sg.starts)
-            .with_min_tours(sg.min_tours)
-            .with_max_share(sg.max_share);
-        same(&built, &h::SweepSubGraphs::default());
-        same(
-            &h::TourKnn::default().with_k(TourKnnParams::default().k),
-            &h::TourKnn::default(),
-        );
-        let sisr = SisrParams::default();
-        let Iterations::PerCustomer(per) = sisr.iterations else {
-            panic!()
-        };
-        let built = h::SisrRecreate::default()
-            .with_iterations(h::IterationBudget::PerCustomer(per))
-            .with_avg_removed(sisr.avg_removed)
-            .with_max_string_len(sisr.max_string_len)
-            .with_string_share(sisr.string_share)
-            .with_split_rate(sisr.split_rate)
-            .with_split_depth(sisr.split_depth)
-            .with_blink_rate(sisr.blink_rate)
-            .with_temperatures(sisr.start_temperature, sisr.end_temperature)
-            .with_run_cooling(sisr.run_cooling)
-            .with_warm_up(sisr.warm_up)
-            .with_deepening(
-                Duration::from_secs_f64(sisr.deepen_after),
-                sisr.deepen_power,
+    fn a_section_of_defaults_builds_the_strategy_of_defaults() {
+        let config = crate::SolverConfig::default();
+        assert_eq!(config.initial().unwrap().name(), "savings");
+        let alternative: AlternativeConfig = toml::from_str("within = 0.5").unwrap();
+        assert_eq!(
+            alternative,
+            AlternativeConfig::new(
+                Construction::Sweep(SweepParams::default()),
+                AlternativeParams { within: 0.5 }
             )
-            .with_savings_start(sisr.savings_start)
-            .with_local_search(sisr.local_search)
-            .with_neighbours(sisr.neighbours);
-        same(&built, &h::SisrRecreate::default());
-        same(
-            &build_acceptance(&AcceptanceConfig::default()).name(),
-            &accept::SimulatedAnnealing::default().name(),
         );
-        let AcceptanceConfig::SimulatedAnnealing { initial, final_ } = AcceptanceConfig::default()
-        else {
-            panic!()
-        };
-        same(
-            &accept::SimulatedAnnealing::default()
-                .with_initial(initial)
-                .with_final(final_),
-            &accept::SimulatedAnnealing::default(),
-        );
+        let sa = build_acceptance(&AcceptanceConfig::default()).unwrap();
+        assert_eq!(sa.name(), accept::SimulatedAnnealing::default().name());
     }
 }

@@ -200,10 +200,10 @@ mod tests {
         let search = config.search.unwrap();
         assert_eq!(
             search.selector,
-            sections::SelectorConfig::Multi {
+            sections::SelectorConfig::Multi(sections::MultiParams {
                 count: 8,
                 temperature: 1.0
-            }
+            })
         );
         assert_eq!(
             search.recreate,

@@ -109,7 +109,7 @@ mod tests {
         let RecreateConfig::Sisr(sisr) = &s.recreate else {
             panic!()
         };
-        assert_eq!(sisr.iterations, Iterations::Fixed(500));
+        assert_eq!(sisr.iterations, IterationBudget::Fixed(500));
         assert_eq!(s.restart.as_ref().unwrap().from, RestartFrom::Fresh);
         let Construction::Savings(savings) = &c.init.construction else {
             panic!()
@@ -152,7 +152,7 @@ mod tests {
         assert!(c.set("init.fewer_routes.max_increase", "-1").is_err());
         c.set("init.alternative.within", "0.2").unwrap();
         let a = c.init.alternative.as_ref().unwrap();
-        assert!(matches!(a.construction, Construction::Sweep(_)) && a.within == 0.2);
+        assert!(matches!(a.construction, Construction::Sweep(_)) && a.params.within == 0.2);
         c.set("init.alternative.construction.kind", "savings")
             .unwrap();
         assert!(c.set("init.alternative.construction.lambda", "-1").is_err());

@@ -20,16 +20,16 @@ pub enum Preset {
     /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheapest of
-    /// three savings starts with radial weights 0, 1 and 2 ([`NRR_HEURISTIC_SAVINGS_MU`]), each
+    /// three savings starts with radial weights 0, 1 and 2 (`NRR_HEURISTIC_SAVINGS_MU`), each
     /// improved by a granular local search over the whole instance, or the sweep's improved the
-    /// same way where it costs at most 15 % more ([`NRR_HEURISTIC_SWEEP_WITHIN`]), disjoint
+    /// same way where it costs at most 15 % more (`NRR_HEURISTIC_SWEEP_WITHIN`), disjoint
     /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
     /// rule: 200 customers, at least 16 tours up to 1/8 of the customers), random scores,
     /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
-    /// the run ([`NRR_HEURISTIC_RUN_COOLING`]), its ruins grow on long tours
-    /// ([`NRR_HEURISTIC_STRING_SHARE`]), its first sub-solves are short
-    /// ([`NRR_HEURISTIC_WARM_UP`]) and long runs get deeper ones
-    /// ([`NRR_HEURISTIC_DEEPEN_AFTER_S`]).
+    /// the run (`NRR_HEURISTIC_RUN_COOLING`), its ruins grow on long tours
+    /// (`NRR_HEURISTIC_STRING_SHARE`), its first sub-solves are short
+    /// (`NRR_HEURISTIC_WARM_UP`) and long runs get deeper ones
+    /// (`NRR_HEURISTIC_DEEPEN_AFTER_S`).
     ///
     /// Adjacency SGs instead of the paper's sweep: where tours are long, a sweep SG is a run of
     /// a few tours in the angular order of their centres, and many tours whose customers are
@@ -93,7 +93,7 @@ pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
 /// mean gap with factor 1 / 0.3 / 0.1 / 0.03: 0.64 / 0.48 / 0.41 / 0.52 %; Flanders2 and
 /// Leuven2 at 60 s unchanged within a run's noise (3.73 → 3.80 %, 2.63 → 2.81 %)
 /// (`docs/experiments/2026-12-16-run-cooling.md`).
-pub const NRR_HEURISTIC_RUN_COOLING: f64 = 0.1;
+const NRR_HEURISTIC_RUN_COOLING: f64 = 0.1;
 
 /// How much costlier than savings (both improved by the granular local search) the sweep's
 /// start of `nrr-heuristic` may be and still be kept. The SG search keeps the shape of its start;
@@ -105,7 +105,7 @@ pub const NRR_HEURISTIC_RUN_COOLING: f64 = 0.1;
 /// (1.20) and Flanders1 (1.23) keep savings. All 32 X instances with n ≥ 501 (ratios 0.99–1.13)
 /// take the sweep: 30 s mean gap 0.470 → 0.467 % with `init.construction.kind=sweep`, 0.560 %
 /// with this preset (one seed each; `docs/experiments/2026-12-16-petal-starts.md`).
-pub const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
+const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
 
 /// Ruins of `nrr-heuristic`'s sub-solver that grow with long tours: the SISR string length and
 /// mean ruin size (10 and 10) are scaled up to a quarter of the SG's mean tour length (no change
@@ -113,7 +113,7 @@ pub const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
 /// Leuven2 1.41 → 1.01 %, Ghent2 2.45 → 2.28, Antwerp2 1.26 → 1.07, Brussels2 2.08 → 2.15;
 /// Flanders2 (savings start) 3.65 → 3.36 %. Fixed strings of 20 / 30 on Leuven2: 1.94 / 2.32 %
 /// (10: 2.33).
-pub const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
+const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
 
 /// Radial weights of `nrr-heuristic`'s savings starts: each is built and improved by the
 /// granular local search, and the cheapest kept (before the sweep's start is weighed against
@@ -122,13 +122,13 @@ pub const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
 /// μ = 1 gave the cheapest start on 9 of the 10 Belgium instances and μ = 2 on Flanders2
 /// (7.34 % above the BKS, classic savings 8.24 %); Flanders2 at 154 s: 1.42 % from the μ = 2
 /// start, 2.19 % from μ = 1, 2.66 % from classic savings (seed 1).
-pub const NRR_HEURISTIC_SAVINGS_MU: [f64; 3] = [0.0, 1.0, 2.0];
+const NRR_HEURISTIC_SAVINGS_MU: [f64; 3] = [0.0, 1.0, 2.0];
 
 /// Warm-up of `nrr-heuristic`'s sub-solver: sub-problems cut in the first 10 % of the run get
 /// a share of the SISR budget that grows with the progress (1/16 at the start). Where an engine
 /// iteration of full sub-solves takes 12–20 s (Brussels2, Flanders2), the first improvement
 /// otherwise came after 10 % of FILO2's time.
-pub const NRR_HEURISTIC_WARM_UP: f64 = 0.1;
+const NRR_HEURISTIC_WARM_UP: f64 = 0.1;
 
 /// Deeper sub-solves in long runs of `nrr-heuristic`: above 60 s per thousand customers, the
 /// SISR budget per customer grows with the time budget (power 1: 500 per customer for a
@@ -139,7 +139,7 @@ pub const NRR_HEURISTIC_WARM_UP: f64 = 0.1;
 /// FILO2's times) keep the tuned budget. Seed 1, 2 threads: X-n502/627/801/936/1001 at 600 s
 /// 0.417 → 0.194 % mean gap; the 32 X instances with n ≥ 501 at FILO2's short-run times 0.493 →
 /// 0.453 % (`docs/experiments/2026-12-17-deepening.md`).
-pub const NRR_HEURISTIC_DEEPEN_AFTER_S: f64 = 60.0;
+const NRR_HEURISTIC_DEEPEN_AFTER_S: f64 = 60.0;
 
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
@@ -179,10 +179,10 @@ impl Preset {
                 loop_of(
                     SubGraphsConfig::TourKnn(TourKnnParams::default()),
                     ScorerConfig::Random,
-                    SelectorConfig::Multi {
+                    SelectorConfig::Multi(MultiParams {
                         count: 8,
                         temperature: 1.0,
-                    },
+                    }),
                     RecreateConfig::BestInsertion(BestInsertionParams {
                         order: InsertionOrder::FarthestFirst,
                     }),
@@ -194,25 +194,27 @@ impl Preset {
                         mu: RadialWeights::Cheapest(NRR_HEURISTIC_SAVINGS_MU.to_vec()),
                         ..SavingsParams::default()
                     }),
-                    local_search: Some(LocalSearchParams::default()),
-                    alternative: Some(AlternativeParams {
-                        construction: Construction::Sweep(SweepParams::default()),
-                        within: NRR_HEURISTIC_SWEEP_WITHIN,
-                    }),
+                    local_search: Some(GranularParams::default()),
+                    alternative: Some(AlternativeConfig::new(
+                        Construction::Sweep(SweepParams::default()),
+                        AlternativeParams {
+                            within: NRR_HEURISTIC_SWEEP_WITHIN,
+                        },
+                    )),
                     ..savings
                 },
                 loop_of(
-                    SubGraphsConfig::Adjacency(AdjacencySubGraphsParams {
+                    SubGraphsConfig::Adjacency(AdjacencyParams {
                         target: NRR_HEURISTIC_SG_TARGET,
                         min_tours: NRR_HEURISTIC_SG_MIN_TOURS,
                         max_customers: Some(NRR_HEURISTIC_SG_MAX_CUSTOMERS),
                         max_share: NRR_HEURISTIC_SG_MAX_SHARE,
-                        ..AdjacencySubGraphsParams::default()
+                        ..AdjacencyParams::default()
                     }),
                     ScorerConfig::Random,
-                    SelectorConfig::Disjoint { max: 16 },
+                    SelectorConfig::Disjoint(DisjointParams { max: 16 }),
                     RecreateConfig::Sisr(SisrParams {
-                        iterations: Iterations::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
+                        iterations: IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
                         run_cooling: NRR_HEURISTIC_RUN_COOLING,
                         string_share: NRR_HEURISTIC_STRING_SHARE,
                         warm_up: NRR_HEURISTIC_WARM_UP,
@@ -224,12 +226,12 @@ impl Preset {
             Preset::Nrr => SolverConfig::with_search(
                 savings,
                 loop_of(
-                    SubGraphsConfig::Sweep(SweepSubGraphsParams {
+                    SubGraphsConfig::Sweep(SweepSgParams {
                         target: NRR_SG_TARGET,
-                        ..SweepSubGraphsParams::default()
+                        ..SweepSgParams::default()
                     }),
                     ScorerConfig::Potential(PotentialParams::default()),
-                    SelectorConfig::Disjoint { max: 16 },
+                    SelectorConfig::Disjoint(DisjointParams { max: 16 }),
                     RecreateConfig::Pomo(PomoParams::default()),
                 ),
             ),

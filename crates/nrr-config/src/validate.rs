@@ -1,84 +1,17 @@
-//! Value ranges of a configuration: checked before anything is built, so that no strategy
-//! setter ever has to clamp a configured value.
+//! Value ranges of a configuration: each section's values are checked by the parameter type of
+//! its strategy ([`nrr_core::params::Params`]), with the keys named under the section, before
+//! anything is built.
 
 use crate::sections::*;
 use crate::{ConfigError, SolverConfig};
+use nrr_core::params::{ParamError, Params};
 
-/// Largest `deepen_after` accepted, in seconds (about 31 years: any real budget).
-const MAX_DEEPEN_AFTER_S: f64 = 1e9;
-/// Largest `deepen_power` accepted (beyond it the iteration budget of a long run overflows
-/// any useful size).
-const MAX_DEEPEN_POWER: f64 = 4.0;
-
-/// Collects the first range violation, named by its dotted key.
-struct Check<'p> {
-    prefix: &'p str,
-}
-
-fn invalid(key: String, message: String) -> ConfigError {
-    ConfigError::Invalid { key, message }
-}
-
-impl Check<'_> {
-    /// The keys of the SG closing rule shared by the sweep and adjacency SGs.
-    fn closing_rule(
-        &self,
-        target: usize,
-        tolerance: f64,
-        min_tours: usize,
-        max_customers: Option<usize>,
-        max_share: f64,
-    ) -> Result<(), ConfigError> {
-        self.at_least("target", target as u64, 1)?;
-        self.range("tolerance", tolerance, 0.0, 1.0)?;
-        self.at_least("min_tours", min_tours as u64, 1)?;
-        if let Some(m) = max_customers {
-            self.at_least("max_customers", m as u64, 1)?;
+impl From<ParamError> for ConfigError {
+    fn from(e: ParamError) -> Self {
+        ConfigError::Invalid {
+            key: e.key,
+            message: e.message,
         }
-        self.range("max_share", max_share, 0.0, 1.0)
-    }
-
-    fn key(&self, name: &str) -> String {
-        format!("{}.{name}", self.prefix)
-    }
-
-    fn at_least(&self, name: &str, value: u64, min: u64) -> Result<(), ConfigError> {
-        if value < min {
-            return Err(invalid(
-                self.key(name),
-                format!("must be at least {min}, got {value}"),
-            ));
-        }
-        Ok(())
-    }
-
-    fn range(&self, name: &str, value: f64, min: f64, max: f64) -> Result<(), ConfigError> {
-        if !(value.is_finite() && value >= min && value <= max) {
-            let bounds = if max == f64::MAX {
-                format!("a number >= {min}")
-            } else {
-                format!("a number in [{min}, {max}]")
-            };
-            return Err(invalid(
-                self.key(name),
-                format!("must be {bounds}, got {value}"),
-            ));
-        }
-        Ok(())
-    }
-
-    fn non_negative(&self, name: &str, value: f64) -> Result<(), ConfigError> {
-        self.range(name, value, 0.0, f64::MAX)
-    }
-
-    fn positive(&self, name: &str, value: f64) -> Result<(), ConfigError> {
-        if !(value.is_finite() && value > 0.0) {
-            return Err(invalid(
-                self.key(name),
-                format!("must be a number > 0, got {value}"),
-            ));
-        }
-        Ok(())
     }
 }
 
@@ -96,179 +29,73 @@ impl SolverConfig {
     }
 }
 
-fn validate_construction(
-    prefix: &'static str,
-    construction: &Construction,
-) -> Result<(), ConfigError> {
-    let c = Check { prefix };
+fn validate_construction(prefix: &str, construction: &Construction) -> Result<(), ParamError> {
     match construction {
-        Construction::Savings(p) => {
-            if let Some(k) = p.neighbours {
-                c.at_least("neighbours", k as u64, 1)?;
-            }
-            c.non_negative("lambda", p.lambda)?;
-            let mus = p.mu.values();
-            if mus.is_empty() {
-                return Err(invalid(c.key("mu"), "must list at least one weight".into()));
-            }
-            for mu in mus {
-                c.non_negative("mu", mu)?;
-            }
-        }
-        Construction::Sweep(_) => {}
+        Construction::Savings(p) => p.validate_under(prefix),
+        Construction::Sweep(p) => p.validate_under(prefix),
     }
-    Ok(())
 }
 
-fn validate_init(init: &InitConfig) -> Result<(), ConfigError> {
+fn validate_init(init: &InitConfig) -> Result<(), ParamError> {
     validate_construction("init.construction", &init.construction)?;
     if let Some(ls) = &init.local_search {
-        Check {
-            prefix: "init.local_search",
-        }
-        .at_least("neighbours", ls.neighbours as u64, 1)?;
+        ls.validate_under("init.local_search")?;
     }
     if let Some(a) = &init.alternative {
         validate_construction("init.alternative.construction", &a.construction)?;
-        let c = Check {
-            prefix: "init.alternative",
-        };
-        c.non_negative("within", a.within)?;
+        a.params.validate_under("init.alternative")?;
     }
     if let Some(f) = &init.fewer_routes {
-        let c = Check {
-            prefix: "init.fewer_routes",
-        };
-        c.non_negative("steps_per_customer", f.steps_per_customer)?;
-        c.non_negative("max_increase", f.max_increase)?;
+        f.validate_under("init.fewer_routes")?;
     }
     Ok(())
 }
 
 /// The ranges of the `search.scorer` section (also checked by [`ScorerConfig::build`]).
-pub(crate) fn validate_scorer(scorer: &ScorerConfig) -> Result<(), ConfigError> {
-    let c = Check {
-        prefix: "search.scorer",
-    };
+pub(crate) fn validate_scorer(scorer: &ScorerConfig) -> Result<(), ParamError> {
+    let prefix = "search.scorer";
     match scorer {
-        ScorerConfig::Random => {}
-        ScorerConfig::Potential(p) => {
-            c.non_negative("geometry_weight", p.geometry_weight)?;
-            c.non_negative("mix_weight", p.mix_weight)?;
-            c.non_negative("staleness_weight", p.staleness_weight)?;
-            c.non_negative("slack_weight", p.slack_weight)?;
-            c.non_negative("noise", p.noise)?;
-            c.positive("half_life", p.half_life)?;
-        }
-        ScorerConfig::Nsf(p) => {
-            c.non_negative("exploration", p.exploration)?;
-            if p.model.is_empty() {
-                return Err(invalid(c.key("model"), "must name a model".into()));
-            }
-        }
+        ScorerConfig::Random => Ok(()),
+        ScorerConfig::Potential(p) => p.validate_under(prefix),
+        ScorerConfig::Nsf(p) => p.validate_under(prefix),
     }
-    Ok(())
 }
 
-fn validate_search(s: &SearchConfig) -> Result<(), ConfigError> {
-    let c = Check {
-        prefix: "search.subgraphs",
-    };
+/// The ranges of the `search.recreate` section (also checked by [`RecreateConfig::build`]).
+pub(crate) fn validate_recreate(recreate: &RecreateConfig) -> Result<(), ParamError> {
+    let prefix = "search.recreate";
+    match recreate {
+        RecreateConfig::BestInsertion(p) => p.validate_under(prefix),
+        RecreateConfig::Sisr(p) => p.validate_under(prefix),
+        RecreateConfig::Pomo(p) => p.validate_under(prefix),
+    }
+}
+
+fn validate_search(s: &SearchConfig) -> Result<(), ParamError> {
+    let prefix = "search.subgraphs";
     match &s.subgraphs {
-        SubGraphsConfig::Sweep(p) => {
-            c.closing_rule(
-                p.target,
-                p.tolerance,
-                p.min_tours,
-                p.max_customers,
-                p.max_share,
-            )?;
-            c.at_least("starts", p.starts as u64, 1)?;
-        }
-        SubGraphsConfig::Adjacency(p) => {
-            c.closing_rule(
-                p.target,
-                p.tolerance,
-                p.min_tours,
-                p.max_customers,
-                p.max_share,
-            )?;
-            c.at_least("links", p.links as u64, 1)?;
-        }
-        SubGraphsConfig::TourKnn(_) => {}
-        SubGraphsConfig::AddNn(p) => c.at_least("target", p.target as u64, 1)?,
+        SubGraphsConfig::Sweep(p) => p.validate_under(prefix)?,
+        SubGraphsConfig::Adjacency(p) => p.validate_under(prefix)?,
+        SubGraphsConfig::TourKnn(p) => p.validate_under(prefix)?,
+        SubGraphsConfig::AddNn(p) => p.validate_under(prefix)?,
     }
     validate_scorer(&s.scorer)?;
-    let c = Check {
-        prefix: "search.selector",
-    };
-    match s.selector {
+    let prefix = "search.selector";
+    match &s.selector {
         SelectorConfig::Greedy => {}
-        SelectorConfig::Sampling { temperature } => c.positive("temperature", temperature)?,
-        SelectorConfig::Multi { count, temperature } => {
-            c.at_least("count", count as u64, 1)?;
-            c.positive("temperature", temperature)?;
-        }
-        SelectorConfig::Disjoint { max } => c.at_least("max", max as u64, 1)?,
+        SelectorConfig::Sampling(p) => p.validate_under(prefix)?,
+        SelectorConfig::Multi(p) => p.validate_under(prefix)?,
+        SelectorConfig::Disjoint(p) => p.validate_under(prefix)?,
     }
     validate_recreate(&s.recreate)?;
-    let c = Check {
-        prefix: "search.acceptance",
-    };
-    match s.acceptance {
-        AcceptanceConfig::SimulatedAnnealing { initial, final_ } => {
-            c.non_negative("initial", initial)?;
-            c.non_negative("final", final_)?;
-        }
+    let prefix = "search.acceptance";
+    match &s.acceptance {
+        AcceptanceConfig::SimulatedAnnealing(p) => p.validate_under(prefix)?,
         AcceptanceConfig::HillClimbing => {}
-        AcceptanceConfig::Threshold { initial } => c.non_negative("initial", initial)?,
+        AcceptanceConfig::Threshold(p) => p.validate_under(prefix)?,
     }
     if let Some(r) = &s.restart {
-        Check {
-            prefix: "search.restart",
-        }
-        .at_least("after", r.after, 1)?;
-    }
-    Ok(())
-}
-
-pub(crate) fn validate_recreate(r: &RecreateConfig) -> Result<(), ConfigError> {
-    let c = Check {
-        prefix: "search.recreate",
-    };
-    match r {
-        RecreateConfig::BestInsertion(_) => {}
-        RecreateConfig::Sisr(p) => {
-            match p.iterations {
-                Iterations::Fixed(n) => c.at_least("iterations.fixed", n, 1)?,
-                Iterations::PerCustomer(x) => c.positive("iterations.per_customer", x)?,
-            }
-            c.range("avg_removed", p.avg_removed, 1.0, f64::MAX)?;
-            c.range("max_string_len", p.max_string_len, 1.0, f64::MAX)?;
-            c.non_negative("string_share", p.string_share)?;
-            c.range("split_rate", p.split_rate, 0.0, 1.0)?;
-            c.range("split_depth", p.split_depth, 0.0, 1.0)?;
-            c.range("blink_rate", p.blink_rate, 0.0, 0.999)?;
-            c.non_negative("start_temperature", p.start_temperature)?;
-            c.non_negative("end_temperature", p.end_temperature)?;
-            c.range("run_cooling", p.run_cooling, 0.0, 1.0)?;
-            c.range("warm_up", p.warm_up, 0.0, 1.0)?;
-            c.range("deepen_after", p.deepen_after, 0.0, MAX_DEEPEN_AFTER_S)?;
-            c.range("deepen_power", p.deepen_power, 0.0, MAX_DEEPEN_POWER)?;
-            c.at_least("neighbours", p.neighbours as u64, 1)?;
-        }
-        RecreateConfig::Pomo(p) => {
-            if p.model.is_empty() {
-                return Err(invalid(c.key("model"), "must name a model".into()));
-            }
-            if let Some(k) = p.starts {
-                c.at_least("starts", k as u64, 1)?;
-            }
-            if let Some(n) = p.samples {
-                c.at_least("samples", n as u64, 1)?;
-            }
-            c.at_least("batch_rollouts", p.batch_rollouts as u64, 1)?;
-        }
+        r.validate_under("search.restart")?;
     }
     Ok(())
 }
@@ -313,6 +140,14 @@ mod tests {
         );
         let e = error_of(Preset::NrrHeuristic, "search.recreate.deepen_power", "5");
         assert!(e.contains("[0, 4]"), "{e}");
+        let e = error_of(Preset::NrrHeuristic, "search.selector.max", "0");
+        assert!(e.contains("search.selector.max"), "{e}");
+        let e = error_of(Preset::NrrHeuristic, "search.restart.after", "0");
+        assert!(e.contains("search.restart.after"), "{e}");
+        let e = error_of(Preset::NrrHeuristic, "init.alternative.within", "-1");
+        assert!(e.contains("init.alternative.within"), "{e}");
+        let e = error_of(Preset::NrrHeuristic, "init.construction.mu", "[]");
+        assert!(e.contains("init.construction.mu"), "{e}");
     }
 
     #[test]
@@ -334,5 +169,17 @@ mod tests {
                 other => panic!("{key}={value}: {other:?}"),
             }
         }
+    }
+
+    #[test]
+    fn the_alternative_section_rejects_unknown_keys() {
+        let mut config = Preset::NrrHeuristic.config();
+        let e = config.set("init.alternative.withn", "0.1").unwrap_err();
+        assert!(e.to_string().contains("withn"), "{e}");
+        config
+            .set("init.alternative.construction.kind", "savings")
+            .unwrap();
+        let text = config.to_toml().unwrap();
+        assert_eq!(crate::SolverConfig::from_toml(&text).unwrap(), config);
     }
 }

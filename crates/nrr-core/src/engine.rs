@@ -1,6 +1,7 @@
 //! The generic ruin-recreate engine (Algorithm 2 of the NRR paper) over the strategy traits.
 
 use crate::observer::{Event, Observer, Trajectory};
+use crate::params::{Check, ParamError, Params};
 use crate::solution::{Solution, SolutionError, route_cost};
 use crate::state::{Problem, WorkingSolution};
 use crate::stop::Stop;
@@ -10,11 +11,13 @@ use crate::strategy::{
 };
 use crate::subgraph::{SubGraph, SubProblem};
 use rand::SeedableRng;
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::time::{Duration, Instant};
 
 /// Where the search continues after too many iterations without a new best.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum RestartFrom {
     /// From the best solution found so far.
     Best,
@@ -23,12 +26,29 @@ pub enum RestartFrom {
 }
 
 /// Restart rule: after `after` iterations without a new best, continue from `from`.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Restart {
-    /// Iterations without a new best that trigger a restart.
+    /// Iterations without a new best that trigger a restart, at least 1.
     pub after: u64,
     /// Where to continue.
     pub from: RestartFrom,
+}
+
+impl Default for Restart {
+    /// The paper's rule: from the best solution after 25 iterations without a new best.
+    fn default() -> Self {
+        Self {
+            after: 25,
+            from: RestartFrom::Best,
+        }
+    }
+}
+
+impl Params for Restart {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.at_least("after", self.after, 1)
+    }
 }
 
 /// Why a run failed.

@@ -16,6 +16,7 @@ mod engine;
 mod instance;
 mod neighbours;
 mod observer;
+pub mod params;
 pub mod select;
 mod solution;
 mod state;

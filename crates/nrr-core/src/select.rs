@@ -1,9 +1,11 @@
 //! Built-in selection policies over SG scores: greedy, sampling, multi and disjoint.
 
+use crate::params::{Check, ParamError, Params};
 use crate::state::{Problem, WorkingSolution};
 use crate::strategy::{Keep, Selection, Selector, SolverRng};
 use crate::subgraph::SubGraph;
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 
 /// Softmax weights of `scores` at `temperature`, scores first standardised (so that the
 /// temperature does not depend on the cost scale of the instance).
@@ -84,23 +86,42 @@ impl Selector for Greedy {
     }
 }
 
-/// One SG drawn from the softmax of the scores.
-#[derive(Debug, Clone, Copy)]
-pub struct Sampling {
-    temperature: f64,
+/// Parameters of [`Sampling`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SamplingParams {
+    /// Softmax temperature, in standard deviations of the scores, > 0 (default 1).
+    pub temperature: f64,
 }
 
-impl Default for Sampling {
+impl Default for SamplingParams {
     fn default() -> Self {
         Self { temperature: 1.0 }
     }
 }
 
+impl Params for SamplingParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.positive("temperature", self.temperature)
+    }
+}
+
+/// One SG drawn from the softmax of the scores.
+#[derive(Debug, Clone, Default)]
+pub struct Sampling {
+    params: SamplingParams,
+}
+
 impl Sampling {
-    /// Softmax temperature, in standard deviations of the scores (default 1).
-    pub fn with_temperature(mut self, temperature: f64) -> Self {
-        self.temperature = temperature;
-        self
+    /// The policy with `params`, or the first value out of range.
+    pub fn new(params: SamplingParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &SamplingParams {
+        &self.params
     }
 }
 
@@ -117,7 +138,7 @@ impl Selector for Sampling {
         scores: &[f64],
         rng: &mut SolverRng,
     ) -> Selection {
-        let weights = softmax_weights(scores, self.temperature);
+        let weights = softmax_weights(scores, self.params.temperature);
         Selection {
             chosen: draw_without_replacement(weights, 1, rng),
             keep: Keep::Best,
@@ -125,15 +146,17 @@ impl Selector for Sampling {
     }
 }
 
-/// `k` SGs drawn from the softmax of the scores without replacement; all are recreated and
-/// the best one is kept (the paper's RR baseline uses `k = 8`).
-#[derive(Debug, Clone, Copy)]
-pub struct Multi {
-    count: usize,
-    temperature: f64,
+/// Parameters of [`Multi`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct MultiParams {
+    /// SGs drawn and recreated per iteration, at least 1 (default 8).
+    pub count: usize,
+    /// Softmax temperature, in standard deviations of the scores, > 0 (default 1).
+    pub temperature: f64,
 }
 
-impl Default for Multi {
+impl Default for MultiParams {
     fn default() -> Self {
         Self {
             count: 8,
@@ -142,19 +165,30 @@ impl Default for Multi {
     }
 }
 
+impl Params for MultiParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.at_least("count", self.count as u64, 1)?;
+        c.positive("temperature", self.temperature)
+    }
+}
+
+/// `k` SGs drawn from the softmax of the scores without replacement; all are recreated and
+/// the best one is kept (the paper's RR baseline uses `k = 8`).
+#[derive(Debug, Clone, Default)]
+pub struct Multi {
+    params: MultiParams,
+}
+
 impl Multi {
-    /// Number of SGs drawn (default 8).
-    ///
-    /// A count of 0 is raised to 1.
-    pub fn with_count(mut self, count: usize) -> Self {
-        self.count = count.max(1);
-        self
+    /// The policy with `params`, or the first value out of range.
+    pub fn new(params: MultiParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
     }
 
-    /// Softmax temperature, in standard deviations of the scores (default 1).
-    pub fn with_temperature(mut self, temperature: f64) -> Self {
-        self.temperature = temperature;
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &MultiParams {
+        &self.params
     }
 }
 
@@ -171,34 +205,51 @@ impl Selector for Multi {
         scores: &[f64],
         rng: &mut SolverRng,
     ) -> Selection {
-        let weights = softmax_weights(scores, self.temperature);
+        let weights = softmax_weights(scores, self.params.temperature);
         Selection {
-            chosen: draw_without_replacement(weights, self.count, rng),
+            chosen: draw_without_replacement(weights, self.params.count, rng),
             keep: Keep::Best,
         }
     }
 }
 
-/// Up to `max` pairwise disjoint SGs, highest scores first; all are recreated in one batch
-/// and every improving one is kept (the paper's final NRR uses 16).
-#[derive(Debug, Clone, Copy)]
-pub struct Disjoint {
-    max: usize,
+/// Parameters of [`Disjoint`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct DisjointParams {
+    /// Most SGs recreated per iteration, at least 1 (default 16).
+    pub max: usize,
 }
 
-impl Default for Disjoint {
+impl Default for DisjointParams {
     fn default() -> Self {
         Self { max: 16 }
     }
 }
 
+impl Params for DisjointParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.at_least("max", self.max as u64, 1)
+    }
+}
+
+/// Up to `max` pairwise disjoint SGs, highest scores first; all are recreated in one batch
+/// and every improving one is kept (the paper's final NRR uses 16).
+#[derive(Debug, Clone, Default)]
+pub struct Disjoint {
+    params: DisjointParams,
+}
+
 impl Disjoint {
-    /// Maximum number of SGs per iteration (default 16).
-    ///
-    /// A maximum of 0 is raised to 1.
-    pub fn with_max(mut self, max: usize) -> Self {
-        self.max = max.max(1);
-        self
+    /// The policy with `params`, or the first value out of range.
+    pub fn new(params: DisjointParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &DisjointParams {
+        &self.params
     }
 }
 
@@ -215,9 +266,9 @@ impl Selector for Disjoint {
         scores: &[f64],
         rng: &mut SolverRng,
     ) -> Selection {
-        let mut chosen: Vec<usize> = Vec::with_capacity(self.max);
+        let mut chosen: Vec<usize> = Vec::with_capacity(self.params.max);
         for i in ranked(scores, rng) {
-            if chosen.len() == self.max {
+            if chosen.len() == self.params.max {
                 break;
             }
             if chosen

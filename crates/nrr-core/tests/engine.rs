@@ -1,9 +1,18 @@
 //! Engine behaviour with minimal strategies written here (the real ones live in other crates).
 
 use nalgebra::Point2;
-use nrr_core::select::{Disjoint, Multi};
+use nrr_core::select::{Disjoint, Multi, MultiParams};
 use nrr_core::*;
 use rand::{Rng, SeedableRng};
+
+/// Multi selection of `count` SGs.
+fn multi(count: usize) -> Multi {
+    Multi::new(MultiParams {
+        count,
+        ..MultiParams::default()
+    })
+    .unwrap()
+}
 
 fn random_instance(n: usize, seed: u64) -> Instance {
     let mut rng = SolverRng::seed_from_u64(seed);
@@ -155,7 +164,7 @@ fn improves_and_returns_a_feasible_validated_best() {
 fn same_seed_same_solution() {
     let problem = Problem::new(random_instance(80, 2));
     let run = |seed| {
-        engine(&problem, Box::new(Multi::default().with_count(3)))
+        engine(&problem, Box::new(multi(3)))
             .with_stop(Stop::Iterations(40))
             .with_seed(seed)
             .with_restart(Some(Restart {
@@ -210,7 +219,7 @@ fn sub_problems_carry_the_share_of_the_iterations_done() {
     let problem = Problem::new(random_instance(60, 4));
     let mut seen = Records::new(SubProblem::progress);
     // The time limit beside the iteration limit does not make progress depend on the clock.
-    engine(&problem, Box::new(Multi::default().with_count(1)))
+    engine(&problem, Box::new(multi(1)))
         .with_recreate(&mut seen)
         .with_stop(Stop::any([
             Stop::Iterations(4),
@@ -226,7 +235,7 @@ fn best_is_kept_apart_from_a_worsening_current() {
     // Always accepting Keep::Best moves lets the current solution get worse; the result must
     // still be the best ever seen, which the trajectory records.
     let problem = Problem::new(random_instance(50, 4));
-    let result = engine(&problem, Box::new(Multi::default().with_count(1)))
+    let result = engine(&problem, Box::new(multi(1)))
         .with_stop(Stop::Iterations(60))
         .run()
         .unwrap();

@@ -8,7 +8,7 @@ use nrr_core::{
     InitialSolution, Instance, Metric, Problem, ScoreContext, Scorer, SolverRng, SubGraphBuilder,
     WorkingSolution,
 };
-use nrr_heuristics::{AddNn, PotentialScorer, Savings, Sweep, SweepSubGraphs, TourKnn};
+use nrr_heuristics::{AddNn, PotentialScorer, Savings, Sweep, SweepSgParams, SweepSubGraphs, TourKnn};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 
@@ -49,7 +49,13 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let state = WorkingSolution::from_solution(problem.instance(), &sol);
     let builders: Vec<Box<dyn SubGraphBuilder>> = vec![
         Box::new(SweepSubGraphs::default()),
-        Box::new(SweepSubGraphs::default().with_disjoint(false)),
+        Box::new(
+            SweepSubGraphs::new(SweepSgParams {
+                disjoint: false,
+                ..SweepSgParams::default()
+            })
+            .expect("valid parameters"),
+        ),
         Box::new(TourKnn::default()),
         Box::new(AddNn::default()),
     ];

@@ -19,7 +19,9 @@ use nalgebra::Point2;
 use nrr_core::{
     Instance, Metric, Problem, Recreate, Solution, SolverRng, SubGraph, SubProblem, WorkingSolution,
 };
-use nrr_heuristics::recreate::{BestInsertion, InsertionOrder, IterationBudget, SisrRecreate};
+use nrr_heuristics::recreate::{
+    BestInsertion, BestInsertionParams, InsertionOrder, IterationBudget, SisrParams, SisrRecreate,
+};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 
@@ -78,44 +80,48 @@ type Method = (
     Box<dyn Fn(&Instance, &Solution, &mut SolverRng) -> Solution>,
 );
 
+/// The sub-solver with a fixed budget of `iterations`, its local search on or off.
+fn sisr(iterations: u64, local_search: bool) -> SisrRecreate {
+    SisrRecreate::new(SisrParams {
+        iterations: IterationBudget::Fixed(iterations),
+        local_search,
+        ..SisrParams::default()
+    })
+    .expect("valid parameters")
+}
+
 fn methods() -> Vec<Method> {
     let mut out: Vec<Method> = vec![
         ("warm start".into(), Box::new(|_, s, _| s.clone())),
         (
             "best insertion (random)".into(),
-            Box::new(|i, _, r| BestInsertion::new().solve(i, r)),
+            Box::new(|i, _, r| BestInsertion::default().solve(i, r)),
         ),
         (
             "best insertion (farthest)".into(),
             Box::new(|i, _, r| {
-                BestInsertion::new()
-                    .with_order(InsertionOrder::FarthestFirst)
-                    .solve(i, r)
+                BestInsertion::new(BestInsertionParams {
+                    order: InsertionOrder::FarthestFirst,
+                })
+                .solve(i, r)
             }),
         ),
         (
             "savings (sub-instance)".into(),
             Box::new(|i, _, r| {
-                let s = SisrRecreate::new()
-                    .with_iterations(IterationBudget::Fixed(0))
-                    .with_local_search(false);
-                s.solve(i, None, None, r)
+                sisr(0, false).solve(i, None, None, r)
             }),
         ),
         (
             "savings + LS".into(),
             Box::new(|i, _, r| {
-                SisrRecreate::new()
-                    .with_iterations(IterationBudget::Fixed(0))
-                    .solve(i, None, None, r)
+                sisr(0, true).solve(i, None, None, r)
             }),
         ),
         (
             "warm start + LS".into(),
             Box::new(|i, s, r| {
-                SisrRecreate::new()
-                    .with_iterations(IterationBudget::Fixed(0))
-                    .solve(i, Some(s), None, r)
+                sisr(0, true).solve(i, Some(s), None, r)
             }),
         ),
     ];
@@ -123,15 +129,13 @@ fn methods() -> Vec<Method> {
         out.push((
             format!("SISR {iters} it"),
             Box::new(move |i, s, r| {
-                SisrRecreate::new()
-                    .with_iterations(IterationBudget::Fixed(iters))
-                    .solve(i, Some(s), None, r)
+                sisr(iters, true).solve(i, Some(s), None, r)
             }),
         ));
     }
     out.push((
         "SISR default (20/cust)".into(),
-        Box::new(|i, s, r| SisrRecreate::new().solve(i, Some(s), None, r)),
+        Box::new(|i, s, r| SisrRecreate::default().solve(i, Some(s), None, r)),
     ));
     out
 }
@@ -141,10 +145,7 @@ fn methods() -> Vec<Method> {
 fn start_solution(inst: &Instance, kind: &str) -> Solution {
     match kind {
         "single" => Solution::new(inst.customers().map(|c| vec![c]).collect()),
-        "savings" => SisrRecreate::new()
-            .with_iterations(IterationBudget::Fixed(0))
-            .with_local_search(false)
-            .solve(inst, None, None, &mut SolverRng::seed_from_u64(0)),
+        "savings" => sisr(0, false).solve(inst, None, None, &mut SolverRng::seed_from_u64(0)),
         _ => sweep_split(inst),
     }
 }
@@ -202,7 +203,7 @@ fn evaluate(label: &str, instances: &[Instance], start: &str, seed: u64) {
         .collect();
     let mut rng = SolverRng::seed_from_u64(seed);
     let t = Instant::now();
-    let sols = SisrRecreate::new()
+    let sols = SisrRecreate::default()
         .recreate(&batch, None, &mut rng)
         .expect("recreate");
     let wall = t.elapsed().as_secs_f64() * 1e3;

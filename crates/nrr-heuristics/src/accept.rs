@@ -3,8 +3,10 @@
 //! Temperatures and thresholds are given as fractions of the *cost per customer* of the
 //! current solution, so one setting fits instances of any size and coordinate scale.
 
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{AcceptContext, Acceptance, SolverRng};
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 
 /// Cost per customer of the current solution: the unit of temperatures and thresholds.
 fn cost_scale(context: &AcceptContext) -> f64 {
@@ -35,13 +37,23 @@ fn geometric(start: f64, end: f64, progress: f64) -> f64 {
 /// let better = AcceptContext::new(99.0, 100.0, 100.0, 0.5, 10);
 /// assert!(sa.accept(better, &mut rng));
 /// ```
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct SimulatedAnnealing {
-    initial: f64,
-    final_: f64,
+    params: SimulatedAnnealingParams,
 }
 
-impl Default for SimulatedAnnealing {
+/// Parameters of [`SimulatedAnnealing`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SimulatedAnnealingParams {
+    /// Start temperature as a fraction of the cost per customer, >= 0 (default 0.05).
+    pub initial: f64,
+    /// End temperature as a fraction of the cost per customer, >= 0 (default 0.0005).
+    #[serde(rename = "final")]
+    pub final_: f64,
+}
+
+impl Default for SimulatedAnnealingParams {
     fn default() -> Self {
         Self {
             initial: 0.05,
@@ -50,26 +62,29 @@ impl Default for SimulatedAnnealing {
     }
 }
 
+impl Params for SimulatedAnnealingParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.non_negative("initial", self.initial)?;
+        c.non_negative("final", self.final_)
+    }
+}
+
 impl SimulatedAnnealing {
-    /// Start temperature as a fraction of the cost per customer.
-    ///
-    /// Negative values (and NaN) count as 0.
-    pub fn with_initial(mut self, fraction: f64) -> Self {
-        self.initial = fraction.max(0.0);
-        self
+    /// The rule with `params`, or the first value out of range.
+    pub fn new(params: SimulatedAnnealingParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
     }
 
-    /// End temperature as a fraction of the cost per customer.
-    ///
-    /// Negative values (and NaN) count as 0.
-    pub fn with_final(mut self, fraction: f64) -> Self {
-        self.final_ = fraction.max(0.0);
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &SimulatedAnnealingParams {
+        &self.params
     }
 
     /// The temperature at a given context.
     pub fn temperature(&self, context: &AcceptContext) -> f64 {
-        geometric(self.initial, self.final_, context.progress) * cost_scale(context)
+        let p = &self.params;
+        geometric(p.initial, p.final_, context.progress) * cost_scale(context)
     }
 }
 
@@ -104,24 +119,41 @@ impl Acceptance for HillClimbing {
 
 /// Threshold accepting (Dueck & Scheuer): accepts any candidate worse by less than a threshold
 /// that shrinks linearly from `initial · c̄` to 0 over the budget (default 0.02).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ThresholdAccepting {
-    initial: f64,
+    params: ThresholdParams,
 }
 
-impl Default for ThresholdAccepting {
+/// Parameters of [`ThresholdAccepting`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ThresholdParams {
+    /// Start threshold as a fraction of the cost per customer, >= 0 (default 0.02).
+    pub initial: f64,
+}
+
+impl Default for ThresholdParams {
     fn default() -> Self {
         Self { initial: 0.02 }
     }
 }
 
+impl Params for ThresholdParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.non_negative("initial", self.initial)
+    }
+}
+
 impl ThresholdAccepting {
-    /// Start threshold as a fraction of the cost per customer.
-    ///
-    /// Negative values (and NaN) count as 0.
-    pub fn with_initial(mut self, fraction: f64) -> Self {
-        self.initial = fraction.max(0.0);
-        self
+    /// The rule with `params`, or the first value out of range.
+    pub fn new(params: ThresholdParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &ThresholdParams {
+        &self.params
     }
 }
 
@@ -131,7 +163,7 @@ impl Acceptance for ThresholdAccepting {
     }
 
     fn accept(&mut self, context: AcceptContext, _: &mut SolverRng) -> bool {
-        let threshold = self.initial * (1.0 - context.progress) * cost_scale(&context);
+        let threshold = self.params.initial * (1.0 - context.progress) * cost_scale(&context);
         context.candidate - context.current <= threshold
     }
 }
@@ -147,9 +179,11 @@ mod tests {
 
     #[test]
     fn metropolis_rate_matches_exp() {
-        let mut sa = SimulatedAnnealing::default()
-            .with_initial(0.1)
-            .with_final(0.1);
+        let mut sa = SimulatedAnnealing::new(SimulatedAnnealingParams {
+            initial: 0.1,
+            final_: 0.1,
+        })
+        .unwrap();
         let mut rng = SolverRng::seed_from_u64(7);
         // T = 0.1 * 10 = 1; delta = 1 -> p = e^-1
         let hits = (0..20_000)
@@ -161,9 +195,11 @@ mod tests {
 
     #[test]
     fn temperature_cools_geometrically() {
-        let sa = SimulatedAnnealing::default()
-            .with_initial(0.1)
-            .with_final(0.001);
+        let sa = SimulatedAnnealing::new(SimulatedAnnealingParams {
+            initial: 0.1,
+            final_: 0.001,
+        })
+        .unwrap();
         assert!((sa.temperature(&ctx(0.0, 0.0)) - 1.0).abs() < 1e-12);
         assert!((sa.temperature(&ctx(0.0, 0.5)) - 0.1).abs() < 1e-12);
         assert!((sa.temperature(&ctx(0.0, 1.0)) - 0.01).abs() < 1e-12);
@@ -174,7 +210,7 @@ mod tests {
         let mut rng = SolverRng::seed_from_u64(0);
         assert!(HillClimbing.accept(ctx(1000.0, 0.0), &mut rng));
         assert!(!HillClimbing.accept(ctx(1000.5, 0.0), &mut rng));
-        let mut ta = ThresholdAccepting::default().with_initial(0.1); // 1.0 at the start
+        let mut ta = ThresholdAccepting::new(ThresholdParams { initial: 0.1 }).unwrap(); // 1.0 at the start
         assert!(ta.accept(ctx(1000.9, 0.0), &mut rng));
         assert!(!ta.accept(ctx(1000.9, 0.5), &mut rng));
         assert!(ta.accept(ctx(999.0, 1.0), &mut rng));

@@ -1,9 +1,11 @@
 //! Adjacency SGs: tours grouped by the near-neighbour links between their customers, so that
 //! an SG holds tours that actually interleave, whatever their centres' angles.
 
-use crate::subgraphs::SweepSubGraphs;
+use crate::subgraphs::{ClosingRule, SweepSgParams, check_closing};
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{Problem, SolverRng, SubGraph, SubGraphBuilder, TourId, WorkingSolution};
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 use std::collections::BinaryHeap;
 
 /// Partitions the tours into disjoint SGs grown along the tour adjacency graph.
@@ -25,68 +27,97 @@ use std::collections::BinaryHeap;
 /// customers), then grows the SGs in `O(L log L)` for the `L` distinct tour pairs.
 ///
 /// ```
-/// use nrr_heuristics::AdjacencySubGraphs;
+/// use nrr_heuristics::adjacency::{AdjacencyParams, AdjacencySubGraphs};
 /// use nrr_core::SubGraphBuilder;
 ///
-/// let mut builder = AdjacencySubGraphs::default().with_target(200).with_min_tours(16);
+/// let builder = AdjacencySubGraphs::new(AdjacencyParams {
+///     target: 200,
+///     min_tours: 16,
+///     ..AdjacencyParams::default()
+/// })?;
 /// assert_eq!(builder.name(), "adjacency");
+/// # Ok::<(), nrr_core::params::ParamError>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct AdjacencySubGraphs {
-    rule: SweepSubGraphs,
-    links: usize,
+    params: AdjacencyParams,
 }
 
-impl Default for AdjacencySubGraphs {
-    /// The sweep's closing defaults (`n_target = 100`, tolerance 0.15, at least 2 tours), 5
-    /// links per customer.
+/// Parameters of [`AdjacencySubGraphs`]: the closing rule's as in [`SweepSgParams`], and the
+/// links.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AdjacencyParams {
+    /// Target SG size in customers, at least 1 (default 100; see [`SweepSgParams::target`]).
+    pub target: usize,
+    /// Relative size tolerance, in [0, 1] (default 0.15; see [`SweepSgParams::tolerance`]).
+    pub tolerance: f64,
+    /// Fewest tours an SG is closed with, at least 1 (default 2; see
+    /// [`SweepSgParams::min_tours`]).
+    pub min_tours: usize,
+    /// Largest SG the tour minimum may build, at least 1 (default: no limit; see
+    /// [`SweepSgParams::max_customers`]).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_customers: Option<usize>,
+    /// Share of the customers up to which the tour minimum may grow an SG, in [0, 1]
+    /// (default 1; see [`SweepSgParams::max_share`]).
+    pub max_share: f64,
+    /// Nearest neighbours per customer that count as links, at least 1 (default 5; capped at
+    /// the problem's neighbour lists).
+    pub links: usize,
+}
+
+impl Default for AdjacencyParams {
     fn default() -> Self {
+        let sweep = SweepSgParams::default();
         Self {
-            rule: SweepSubGraphs::default(),
+            target: sweep.target,
+            tolerance: sweep.tolerance,
+            min_tours: sweep.min_tours,
+            max_customers: sweep.max_customers,
+            max_share: sweep.max_share,
             links: 5,
         }
     }
 }
 
+impl Params for AdjacencyParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        check_closing(
+            c,
+            self.target,
+            self.tolerance,
+            self.min_tours,
+            self.max_customers,
+            self.max_share,
+        )?;
+        c.at_least("links", self.links as u64, 1)
+    }
+}
+
 impl AdjacencySubGraphs {
-    /// Target SG size in customers (default 100; see [`SweepSubGraphs::with_target`]).
-    pub fn with_target(mut self, target: usize) -> Self {
-        self.rule = self.rule.with_target(target);
-        self
+    /// The builder with `params`, or the first value out of range.
+    pub fn new(params: AdjacencyParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
     }
 
-    /// Relative size tolerance (default 0.15; see [`SweepSubGraphs::with_tolerance`]).
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.rule = self.rule.with_tolerance(tolerance);
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &AdjacencyParams {
+        &self.params
     }
 
-    /// Fewest tours an SG is closed with (default 2; see [`SweepSubGraphs::with_min_tours`]).
-    pub fn with_min_tours(mut self, tours: usize) -> Self {
-        self.rule = self.rule.with_min_tours(tours);
-        self
-    }
-
-    /// Largest SG the tour minimum may build (see [`SweepSubGraphs::with_max_customers`]).
-    pub fn with_max_customers(mut self, customers: usize) -> Self {
-        self.rule = self.rule.with_max_customers(customers);
-        self
-    }
-
-    /// Share of the customers up to which the tour minimum may grow an SG (see
-    /// [`SweepSubGraphs::with_max_share`]).
-    pub fn with_max_share(mut self, share: f64) -> Self {
-        self.rule = self.rule.with_max_share(share);
-        self
-    }
-
-    /// Nearest neighbours per customer that count as links (default 5, at least 1; capped at
-    /// the problem's neighbour lists).
-    ///
-    /// 0 is raised to 1.
-    pub fn with_links(mut self, links: usize) -> Self {
-        self.links = links.max(1);
-        self
+    /// The closing rule for an instance whose tours have `total` customers.
+    fn closing_rule(&self, total: usize) -> ClosingRule {
+        let p = &self.params;
+        ClosingRule::new(
+            p.target,
+            p.tolerance,
+            p.min_tours,
+            p.max_customers,
+            p.max_share,
+            total,
+        )
     }
 }
 
@@ -138,8 +169,8 @@ impl SubGraphBuilder for AdjacencySubGraphs {
             return Vec::new();
         }
         let sizes: Vec<usize> = state.tours().iter().map(|x| x.len()).collect();
-        let rule = self.rule.closing_rule(sizes.iter().sum());
-        let adjacency = tour_links(problem, state, self.links);
+        let rule = self.closing_rule(sizes.iter().sum());
+        let adjacency = tour_links(problem, state, self.params.links);
         // Random tie-breaks and a random order of fresh starts, drawn once per call.
         let tie: Vec<u32> = (0..t).map(|_| rng.random()).collect();
         let mut starts: Vec<TourId> = (0..t).collect();
@@ -232,6 +263,16 @@ fn merge_leftover(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Adjacency SGs of `target` customers and at least `min_tours` tours.
+    fn adjacency(target: usize, min_tours: usize) -> AdjacencySubGraphs {
+        AdjacencySubGraphs::new(AdjacencyParams {
+            target,
+            min_tours,
+            ..AdjacencyParams::default()
+        })
+        .unwrap()
+    }
     use nalgebra::Point2;
     use nrr_core::{Instance, Metric, Solution};
     use rand::SeedableRng;
@@ -262,7 +303,7 @@ mod tests {
     #[test]
     fn partitions_every_tour_once_with_sizes_in_bounds() {
         let (problem, state) = strips(8, 6, 10);
-        let mut builder = AdjacencySubGraphs::default().with_target(60);
+        let mut builder = adjacency(60, 2);
         for seed in 0..20 {
             let mut rng = SolverRng::seed_from_u64(seed);
             let sgs = builder.build(&problem, &state, &mut rng);
@@ -281,7 +322,7 @@ mod tests {
     #[test]
     fn sgs_hold_linked_tours_and_change_shape() {
         let (problem, state) = strips(6, 6, 10);
-        let mut builder = AdjacencySubGraphs::default().with_target(40);
+        let mut builder = adjacency(40, 2);
         let adjacency = tour_links(&problem, &state, 5);
         let linked = |a: TourId, b: TourId| adjacency[a].iter().any(|&(x, _)| x == b);
         let mut shapes = std::collections::HashSet::new();
@@ -312,7 +353,7 @@ mod tests {
     #[test]
     fn deterministic_per_seed_and_empty_without_tours() {
         let (problem, state) = strips(4, 5, 8);
-        let mut builder = AdjacencySubGraphs::default().with_target(30);
+        let mut builder = adjacency(30, 2);
         let a = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(3));
         let b = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(3));
         assert_eq!(a, b);
@@ -327,9 +368,7 @@ mod tests {
     #[test]
     fn tour_minimum_sizes_sgs_in_tours() {
         let (problem, state) = strips(6, 4, 10);
-        let mut builder = AdjacencySubGraphs::default()
-            .with_target(20)
-            .with_min_tours(6);
+        let mut builder = adjacency(20, 6);
         let sgs = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(1));
         assert_eq!(sgs.len(), 4);
         assert!(sgs.iter().all(|g| g.tours().len() == 6));

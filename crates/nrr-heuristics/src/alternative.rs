@@ -10,8 +10,10 @@
 //! customers onto the legs of others needs tours from all over the instance in one SG), so
 //! starting from the petals gave 1.3 % instead of 2.4 % on Leuven2 at 60 s (mean of 3 seeds).
 
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{InitialSolution, Problem, Solution, SolverRng, StrategyError};
 use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
 
 /// The solution of `alternative` where it costs at most `1 + within` times `init`'s, else
 /// `init`'s (named `"<init>|<alternative>"`).
@@ -23,11 +25,12 @@ use rayon::prelude::*;
 ///
 /// ```
 /// use nrr_core::{InitialSolution, Problem, SolverRng};
-/// use nrr_heuristics::{Alternative, Savings, Sweep};
+/// use nrr_heuristics::{Alternative, AlternativeParams, Savings, Sweep};
 /// use rand::SeedableRng;
 ///
 /// let problem = Problem::new(nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap());
-/// let mut init = Alternative::new(Savings::default(), Sweep::default()).with_within(0.5);
+/// let within = AlternativeParams { within: 0.5 };
+/// let mut init = Alternative::new(Savings::default(), Sweep::default(), within).unwrap();
 /// assert_eq!(init.name(), "savings|sweep");
 /// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
 /// s.validate(problem.instance()).unwrap();
@@ -36,27 +39,36 @@ use rayon::prelude::*;
 pub struct Alternative<I, A> {
     init: I,
     alternative: A,
-    within: f64,
+    params: AlternativeParams,
     name: String,
 }
 
+/// Parameters of [`Alternative`].
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AlternativeParams {
+    /// The alternative is kept while it costs at most this fraction more than the first
+    /// solution, >= 0 (default 0: only if no costlier).
+    pub within: f64,
+}
+
+impl Params for AlternativeParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.non_negative("within", self.within)
+    }
+}
+
 impl<I: InitialSolution, A: InitialSolution> Alternative<I, A> {
-    /// `alternative` kept instead of `init` where it costs no more (`within` 0).
-    pub fn new(init: I, alternative: A) -> Self {
+    /// `alternative` kept instead of `init` as `params` say, or the first value out of range.
+    pub fn new(init: I, alternative: A, params: AlternativeParams) -> Result<Self, ParamError> {
+        params.validate()?;
         let name = format!("{}|{}", init.name(), alternative.name());
-        Self {
+        Ok(Self {
             init,
             alternative,
-            within: 0.0,
+            params,
             name,
-        }
-    }
-
-    /// The alternative is kept while it costs at most this fraction more than `init`'s
-    /// solution (default 0: only if no costlier; negative and NaN values are 0).
-    pub fn with_within(mut self, within: f64) -> Self {
-        self.within = within.max(0.0);
-        self
+        })
     }
 }
 
@@ -79,7 +91,7 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
             return Ok(first);
         };
         let keep_other = other.validate(inst).is_ok()
-            && other.cost(inst) <= first.cost(inst) * (1.0 + self.within);
+            && other.cost(inst) <= first.cost(inst) * (1.0 + self.params.within);
         Ok(if keep_other { other } else { first })
     }
 }
@@ -95,17 +107,19 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
 ///
 /// ```
 /// use nrr_core::{InitialSolution, Problem, SolverRng};
+/// use nrr_heuristics::savings::{RadialWeights, SavingsParams};
 /// use nrr_heuristics::{Cheapest, Savings};
 /// use rand::SeedableRng;
 ///
 /// let problem = Problem::new(nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap());
 /// let mut init = Cheapest::new(vec![
 ///     Box::new(Savings::default()),
-///     Box::new(Savings::default().with_mu(1.0)),
+///     Box::new(Savings::new(SavingsParams { mu: RadialWeights::One(1.0), ..Default::default() })?),
 /// ]);
 /// assert_eq!(init.name(), "cheapest(savings,savings)");
 /// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
 /// s.validate(problem.instance()).unwrap();
+/// # Ok::<(), nrr_core::params::ParamError>(())
 /// ```
 pub struct Cheapest {
     starts: Vec<Box<dyn InitialSolution>>,
@@ -170,6 +184,11 @@ impl InitialSolution for Cheapest {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The parameters keeping the alternative up to `fraction` costlier.
+    fn within(fraction: f64) -> AlternativeParams {
+        AlternativeParams { within: fraction }
+    }
     use crate::{Improved, Savings, Sweep};
     use nrr_core::{ExplicitMatrix, Instance};
     use rand::SeedableRng;
@@ -191,13 +210,13 @@ mod tests {
         let sweep = run(&mut Sweep::default(), &problem, &mut rng());
         let ratio = sweep.cost(inst) / savings.cost(inst);
         assert!(ratio > 1.01, "the sweep is costlier here: {ratio}");
-        let mut strict = Alternative::new(Savings::default(), Sweep::default());
+        let mut strict = Alternative::new(Savings::default(), Sweep::default(), within(0.0)).unwrap();
         assert_eq!(run(&mut strict, &problem, &mut rng()), savings);
         let mut loose =
-            Alternative::new(Savings::default(), Sweep::default()).with_within(ratio - 1.0 + 1e-9);
+            Alternative::new(Savings::default(), Sweep::default(), within(ratio - 1.0 + 1e-9)).unwrap();
         assert_eq!(run(&mut loose, &problem, &mut rng()), sweep);
         let mut short =
-            Alternative::new(Savings::default(), Sweep::default()).with_within(ratio - 1.0 - 1e-6);
+            Alternative::new(Savings::default(), Sweep::default(), within(ratio - 1.0 - 1e-6)).unwrap();
         assert_eq!(run(&mut short, &problem, &mut rng()), savings);
     }
 
@@ -206,7 +225,7 @@ mod tests {
         let problem = x101();
         let mut with = SolverRng::seed_from_u64(9);
         let mut without = SolverRng::seed_from_u64(9);
-        let mut init = Alternative::new(Savings::default(), Sweep::default()).with_within(1.0);
+        let mut init = Alternative::new(Savings::default(), Sweep::default(), within(1.0)).unwrap();
         run(&mut init, &problem, &mut with);
         run(&mut Savings::default(), &problem, &mut without);
         assert_eq!(with, without);
@@ -255,7 +274,7 @@ mod tests {
         let m = ExplicitMatrix::from_lower_row(4, vec![2.0, 2.0, 1.0, 3.0, 2.0, 1.0]).unwrap();
         let inst = Instance::from_matrix("m", m, vec![0, 1, 1, 1], 2).unwrap();
         let problem = Problem::new(inst);
-        let mut init = Alternative::new(Savings::default(), Sweep::default()).with_within(10.0);
+        let mut init = Alternative::new(Savings::default(), Sweep::default(), within(10.0)).unwrap();
         let s = run(&mut init, &problem, &mut SolverRng::seed_from_u64(1));
         let savings = run(
             &mut Savings::default(),

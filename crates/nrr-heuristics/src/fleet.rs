@@ -16,8 +16,10 @@
 
 use crate::GranularSearch;
 use crate::recreate::{Distances, InstanceDistances};
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError, route_load};
 use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
 
 /// Marks a customer that is in the pool, on no route.
 const POOLED: u32 = u32::MAX;
@@ -39,11 +41,11 @@ const ROUTES_TRIED: usize = 3;
 ///
 /// ```
 /// use nrr_core::{InitialSolution, Problem, SolverRng};
-/// use nrr_heuristics::{FewerRoutes, Savings};
+/// use nrr_heuristics::{FewerRoutes, FewerRoutesParams, Savings};
 /// use rand::SeedableRng;
 ///
 /// let problem = Problem::new(nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap());
-/// let mut init = FewerRoutes::new(Savings::default());
+/// let mut init = FewerRoutes::new(Savings::default(), FewerRoutesParams::default()).unwrap();
 /// assert_eq!(init.name(), "savings+fleet");
 /// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
 /// s.validate(problem.instance()).unwrap();
@@ -53,23 +55,51 @@ const ROUTES_TRIED: usize = 3;
 pub struct FewerRoutes<I> {
     init: I,
     search: GranularSearch,
-    steps_per_customer: f64,
-    max_increase: f64,
+    params: FewerRoutesParams,
     name: String,
 }
 
-impl<I: InitialSolution> FewerRoutes<I> {
-    /// `init` followed by the reduction, with the default [`GranularSearch`] and 20 placements
-    /// per customer for each route removed.
-    pub fn new(init: I) -> Self {
-        let name = format!("{}+fleet", init.name());
+/// Parameters of [`FewerRoutes`].
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct FewerRoutesParams {
+    /// Placements (insertions and ejections) allowed per customer of the instance for each
+    /// route removed, >= 0 (default 20).
+    pub steps_per_customer: f64,
+    /// A solution with a route fewer is kept if it costs less than the start's times
+    /// `1 + max_increase`, >= 0 (default 0: only if it is cheaper). A route fewer can pay
+    /// later, once the search has smoothed what the chains left.
+    pub max_increase: f64,
+}
+
+impl Default for FewerRoutesParams {
+    fn default() -> Self {
         Self {
-            init,
-            search: GranularSearch::default(),
             steps_per_customer: 20.0,
             max_increase: 0.0,
-            name,
         }
+    }
+}
+
+impl Params for FewerRoutesParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.non_negative("steps_per_customer", self.steps_per_customer)?;
+        c.non_negative("max_increase", self.max_increase)
+    }
+}
+
+impl<I: InitialSolution> FewerRoutes<I> {
+    /// `init` followed by the reduction with `params` and the default [`GranularSearch`], or
+    /// the first value out of range.
+    pub fn new(init: I, params: FewerRoutesParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        let name = format!("{}+fleet", init.name());
+        Ok(Self {
+            init,
+            search: GranularSearch::default(),
+            params,
+            name,
+        })
     }
 
     /// Uses this local search after each removed route.
@@ -78,20 +108,6 @@ impl<I: InitialSolution> FewerRoutes<I> {
         self
     }
 
-    /// Placements (insertions and ejections) allowed per customer of the instance for each
-    /// route removed (default 20; negative counts as 0).
-    pub fn with_steps_per_customer(mut self, steps: f64) -> Self {
-        self.steps_per_customer = steps.max(0.0);
-        self
-    }
-
-    /// Keeps a solution with routes fewer if it costs less than `init`'s solution times
-    /// `1 + fraction` (default 0: only if it is cheaper; negative counts as 0). A route fewer
-    /// can pay later, once the search has smoothed what the chains left.
-    pub fn with_max_increase(mut self, fraction: f64) -> Self {
-        self.max_increase = fraction.max(0.0);
-        self
-    }
 }
 
 impl<I: InitialSolution> InitialSolution for FewerRoutes<I> {
@@ -114,8 +130,8 @@ impl<I: InitialSolution> InitialSolution for FewerRoutes<I> {
             .map(|c| u64::from(inst.demand(c)))
             .sum();
         let bound = total.div_ceil(u64::from(inst.capacity()).max(1)) as usize;
-        let steps = (self.steps_per_customer * inst.num_customers() as f64).ceil() as usize;
-        let limit = start.cost(inst) * (1.0 + self.max_increase);
+        let steps = (self.params.steps_per_customer * inst.num_customers() as f64).ceil() as usize;
+        let limit = start.cost(inst) * (1.0 + self.params.max_increase);
         // A copy of the rng, so that the run goes on exactly as without the reduction
         // wherever the reduction keeps nothing.
         let rng = &mut rng.clone();
@@ -363,7 +379,8 @@ mod tests {
         let total: u32 = (1..=60).map(|c| inst.demand(c)).sum();
         let bound = total.div_ceil(20) as usize;
         let run = |seed| {
-            FewerRoutes::new(Singletons)
+            FewerRoutes::new(Singletons, FewerRoutesParams::default())
+                .unwrap()
                 .initial(&problem, &mut SolverRng::seed_from_u64(seed))
                 .unwrap()
         };
@@ -371,7 +388,8 @@ mod tests {
         s.validate(inst).unwrap();
         // The reduction draws from a copy of the rng: the caller's goes on as `init` left it.
         let mut rng = SolverRng::seed_from_u64(5);
-        FewerRoutes::new(Singletons)
+        FewerRoutes::new(Singletons, FewerRoutesParams::default())
+            .unwrap()
             .initial(&problem, &mut rng)
             .unwrap();
         assert_eq!(

@@ -3,8 +3,10 @@
 //! and [`Improved`], an initial solution followed by it.
 
 use crate::recreate::{InstanceDistances, LocalSearch, Plan};
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError};
 use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
 
 /// Granular local search over a whole instance: relocate, swap, 2-opt and 2-opt*, each move
 /// joining a customer to one of its `k` nearest neighbours (the lists of [`Problem`]), with
@@ -29,30 +31,48 @@ use rand::seq::SliceRandom;
 /// better.validate(problem.instance()).unwrap();
 /// assert!(better.cost(problem.instance()) < start.cost(problem.instance()));
 /// ```
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct GranularSearch {
-    neighbours: usize,
+    params: GranularParams,
 }
 
-impl Default for GranularSearch {
-    /// 20 neighbours per customer (as the sub-solver's local search).
+/// Parameters of [`GranularSearch`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct GranularParams {
+    /// Nearest neighbours per customer that moves are tried with, at least 1 (default 20, as
+    /// the sub-solver's local search; capped by the lists of the [`Problem`]).
+    pub neighbours: usize,
+}
+
+impl Default for GranularParams {
     fn default() -> Self {
         Self { neighbours: 20 }
     }
 }
 
+impl Params for GranularParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.at_least("neighbours", self.neighbours as u64, 1)
+    }
+}
+
 impl GranularSearch {
-    /// Nearest neighbours per customer scanned (default 20, at least 1; capped by the lists of
-    /// the [`Problem`]).
-    pub fn with_neighbours(mut self, k: usize) -> Self {
-        self.neighbours = k.max(1);
-        self
+    /// The local search with `params`, or the first value out of range.
+    pub fn new(params: GranularParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &GranularParams {
+        &self.params
     }
 
     /// The neighbour lists in the local search's layout (row `c - 1` for customer `c`).
     fn lists(&self, problem: &Problem) -> Vec<Vec<u32>> {
         let nb = problem.neighbours();
-        let k = self.neighbours.min(nb.k());
+        let k = self.params.neighbours.min(nb.k());
         (1..=problem.instance().num_customers() as NodeId)
             .map(|c| nb.of(c)[..k].to_vec())
             .collect()
@@ -68,7 +88,7 @@ impl GranularSearch {
         let before = plan.cost;
         let mut order: Vec<u32> = (1..=inst.num_customers() as u32).collect();
         order.shuffle(rng);
-        let mut ls = LocalSearch::new(&d, &lists, self.neighbours);
+        let mut ls = LocalSearch::new(&d, &lists, self.params.neighbours);
         // A queue round ends when no queued customer had a move left; moves that a load
         // change elsewhere made feasible are found by the next round over everybody.
         while ls.run_queue(&mut plan, &order) > 0 {}

@@ -7,24 +7,23 @@
 pub mod accept;
 pub mod adjacency;
 pub mod alternative;
-pub use adjacency::AdjacencySubGraphs;
-pub use alternative::{Alternative, Cheapest};
+pub use adjacency::{AdjacencyParams, AdjacencySubGraphs};
+pub use alternative::{Alternative, AlternativeParams, Cheapest};
 pub mod fleet;
-pub use fleet::FewerRoutes;
+pub use fleet::{FewerRoutes, FewerRoutesParams};
 pub mod granular;
-pub use granular::{GranularSearch, Improved};
+pub use granular::{GranularParams, GranularSearch, Improved};
 pub mod recreate;
-pub use recreate::{BestInsertion, InsertionOrder, IterationBudget, SisrRecreate};
+pub use recreate::{
+    BestInsertion, BestInsertionParams, InsertionOrder, IterationBudget, SisrParams, SisrRecreate,
+};
 pub mod savings;
 pub mod scoring;
 pub mod subgraphs;
 pub mod sweep;
-pub use savings::Savings;
-pub use scoring::{PotentialScorer, RandomScorer, SgSignals};
-pub use subgraphs::{AddNn, AddNnRule, SweepSubGraphs, TourKnn};
-pub use sweep::{Sweep, SweepDirection};
-
-/// `x` clamped into `[lo, hi]`, NaN counting as `lo` (the setters' documented rule).
-pub(crate) fn clamp_nan_low(x: f64, lo: f64, hi: f64) -> f64 {
-    if x.is_nan() { lo } else { x.clamp(lo, hi) }
-}
+pub use savings::{RadialWeights, Savings, SavingsParams};
+pub use scoring::{PotentialParams, PotentialScorer, RandomScorer, SgSignals};
+pub use subgraphs::{
+    AddNn, AddNnParams, AddNnRule, SweepSgParams, SweepSubGraphs, TourKnn, TourKnnParams,
+};
+pub use sweep::{Sweep, SweepDirection, SweepParams};

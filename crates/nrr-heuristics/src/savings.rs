@@ -3,7 +3,9 @@
 use nrr_core::{
     DEPOT, InitialSolution, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
 };
+use nrr_core::params::{Check, ParamError, Params};
 use rayon::slice::ParallelSliceMut;
+use serde::{Deserialize, Serialize};
 
 /// Clarke-Wright parallel savings initial solution (Clarke & Wright 1964), the paper's
 /// initialisation.
@@ -37,63 +39,123 @@ use rayon::slice::ParallelSliceMut;
 /// assert_eq!(sol.num_routes(), 2);
 /// # Ok::<(), Box<dyn std::error::Error + Send + Sync>>(())
 /// ```
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Savings {
-    neighbours: Option<usize>,
-    lambda: f64,
-    mu: f64,
+    params: SavingsParams,
 }
 
-impl Default for Savings {
-    /// All neighbours of the problem's lists (40 by default), `λ = 1` and `μ = 0` (classic
-    /// savings).
-    fn default() -> Self {
-        Self {
-            neighbours: None,
-            lambda: 1.0,
-            mu: 0.0,
+/// Parameters of [`Savings`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SavingsParams {
+    /// Candidate pairs per customer, with its `k` nearest neighbours, at least 1 (capped at the
+    /// problem's neighbour lists); the whole lists (40 by default) when absent.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub neighbours: Option<usize>,
+    /// Route-shape weight `λ` of `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j) + …`, >= 0
+    /// (default 1; larger values favour merging close customers, giving more circular
+    /// routes).
+    pub lambda: f64,
+    /// Radial weight `μ` of `s(i, j) = … + μ · |d(0, i) − d(0, j)|` (Paessens 1988), each >= 0
+    /// (default 0: classic savings): a bonus for linking customers at different distances
+    /// from the depot, which gives routes that run outward and back (petals) instead of
+    /// compact clusters. Several weights (`mu = [0.0, 1.0, 2.0]`) build one solution each and
+    /// keep the cheapest (a configuration improves each start by its local search first).
+    pub mu: RadialWeights,
+}
+
+/// One radial weight of savings (`mu = 1.0`), or several to keep the cheapest start of
+/// (`mu = [0.0, 1.0, 2.0]`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(untagged)]
+pub enum RadialWeights {
+    /// One weight.
+    One(f64),
+    /// Several weights; the cheapest start is kept.
+    Cheapest(Vec<f64>),
+}
+
+impl RadialWeights {
+    /// The weights, in order.
+    pub fn values(&self) -> Vec<f64> {
+        match self {
+            RadialWeights::One(mu) => vec![*mu],
+            RadialWeights::Cheapest(mus) => mus.clone(),
         }
     }
 }
 
+impl Default for SavingsParams {
+    fn default() -> Self {
+        Self {
+            neighbours: None,
+            lambda: 1.0,
+            mu: RadialWeights::One(0.0),
+        }
+    }
+}
+
+impl Params for SavingsParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        if let Some(k) = self.neighbours {
+            c.at_least("neighbours", k as u64, 1)?;
+        }
+        c.non_negative("lambda", self.lambda)?;
+        let mus = self.mu.values();
+        if mus.is_empty() {
+            return Err(c.fail("mu", "must list at least one weight"));
+        }
+        mus.into_iter().try_for_each(|mu| c.non_negative("mu", mu))
+    }
+}
+
 impl Savings {
-    /// Uses only the `k` nearest neighbours of each customer for candidate pairs (capped at the
-    /// problem's neighbour-list length; default: the whole lists).
-    pub fn with_neighbours(mut self, k: usize) -> Self {
-        self.neighbours = Some(k);
-        self
+    /// Savings with `params`, or the first value out of range.
+    pub fn new(params: SavingsParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
     }
 
-    /// The route-shape parameter `λ` of `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j)`
-    /// (default 1; larger values favour merging close customers, giving more circular routes).
-    pub fn with_lambda(mut self, lambda: f64) -> Self {
-        self.lambda = lambda;
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &SavingsParams {
+        &self.params
     }
 
-    /// The radial weight `μ` of `s(i, j) = … + μ · |d(0, i) − d(0, j)|` (Paessens 1988; default
-    /// 0): a bonus for linking customers at different distances from the depot, which gives
-    /// routes that run outward and back (petals) instead of compact clusters.
-    pub fn with_mu(mut self, mu: f64) -> Self {
-        self.mu = mu;
-        self
+    /// The same savings with each of its radial weights alone, in order.
+    pub fn split_weights(&self) -> Vec<Savings> {
+        let each = |mu| Savings {
+            params: SavingsParams {
+                mu: RadialWeights::One(mu),
+                ..self.params.clone()
+            },
+        };
+        self.params.mu.values().into_iter().map(each).collect()
     }
 
-    /// The routes of the savings solution of `problem`.
+    /// The routes of the savings solution of `problem` (the cheapest over the radial weights).
     pub fn routes(&self, problem: &Problem) -> Vec<Route> {
-        let pairs = self.sorted_pairs(problem);
-        merge_routes(problem, &pairs)
+        let inst = problem.instance();
+        let cost = |routes: &Vec<Route>| -> f64 {
+            routes.iter().map(|r| nrr_core::route_cost(inst, r)).sum()
+        };
+        self.params
+            .mu
+            .values()
+            .into_iter()
+            .map(|mu| merge_routes(problem, &self.sorted_pairs(problem, mu)))
+            .min_by(|a, b| cost(a).total_cmp(&cost(b)))
+            .unwrap_or_default()
     }
 
     /// Candidate pairs `(i, j)` with `i < j` and a saving of at least 0, best first.
-    fn sorted_pairs(&self, problem: &Problem) -> Vec<(f64, NodeId, NodeId)> {
+    fn sorted_pairs(&self, problem: &Problem, mu: f64) -> Vec<(f64, NodeId, NodeId)> {
         let inst = problem.instance();
         if inst.num_customers() < 2 {
             // Nothing to pair (and nrr-core's lists for n = 1 have no entry for customer 1).
             return Vec::new();
         }
         let lists = problem.neighbours();
-        let k = self.neighbours.unwrap_or(lists.k()).min(lists.k());
+        let k = self.params.neighbours.unwrap_or(lists.k()).min(lists.k());
         let mut pairs: Vec<(f64, NodeId, NodeId)> = Vec::with_capacity(inst.num_customers() * k);
         for i in inst.customers() {
             let di = inst.dist(DEPOT, i);
@@ -103,7 +165,7 @@ impl Savings {
                 }
                 let (a, b) = if i < j { (i, j) } else { (j, i) };
                 let dj = inst.dist(DEPOT, j);
-                let s = di + dj - self.lambda * inst.dist(i, j) + self.mu * (di - dj).abs();
+                let s = di + dj - self.params.lambda * inst.dist(i, j) + mu * (di - dj).abs();
                 // A merge at zero saving costs nothing and saves a route (customers on the
                 // depot, e.g. zero-demand ones, have s = 0 with every neighbour).
                 if s >= 0.0 {
@@ -275,7 +337,13 @@ mod tests {
         };
         assert_eq!(sorted(Savings::default()), vec![vec![1, 3], vec![2, 4]]);
         assert_eq!(
-            sorted(Savings::default().with_mu(2.0)),
+            sorted(
+                Savings::new(SavingsParams {
+                    mu: RadialWeights::One(2.0),
+                    ..SavingsParams::default()
+                })
+                .unwrap()
+            ),
             vec![vec![1, 2], vec![3, 4]]
         );
     }

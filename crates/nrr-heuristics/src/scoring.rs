@@ -1,7 +1,9 @@
 //! Model-free SG scorers: uniform random (the RR baseline) and a cheap heuristic potential.
 
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{DEPOT, Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 
 /// Uniform random scores in `[0, 1)`: the paper's RR baseline (`scoring_method = "rnd"`).
@@ -81,79 +83,73 @@ struct SgMemo {
 /// Cost per call: one hash look-up per tour (`O(T)`, plus `O(len)` the first time a tour is
 /// seen, to compute `r_t`) and `O(|g|)` tours per SG; memories are pruned when they outgrow
 /// the current solution.
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct PotentialScorer {
-    w_geo: f64,
-    w_mix: f64,
-    w_stale: f64,
-    w_slack: f64,
-    w_noise: f64,
-    fresh_window: u64,
-    half_life: f64,
+    params: PotentialParams,
     tours: HashMap<u64, TourMemo>,
     sgs: HashMap<u64, SgMemo>,
 }
 
-impl Default for PotentialScorer {
-    /// Weights 1, 1, 1, 0.5, 0.5; fresh window 5 iterations; staleness half-life 20.
+/// Parameters of [`PotentialScorer`]: the weights of its terms (selectors standardise scores,
+/// so only their ratios matter) and its two memories.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PotentialParams {
+    /// Weight of the geometric-inefficiency term `w_geo`, >= 0 (default 1).
+    pub geometry_weight: f64,
+    /// Weight of the fresh/settled mix term `w_mix`, >= 0 (default 1).
+    pub mix_weight: f64,
+    /// Weight of the staleness penalty `w_stale`, >= 0 (default 1).
+    pub staleness_weight: f64,
+    /// Weight of the spare-vehicle indicator `w_slack`, >= 0 (default 0.5).
+    pub slack_weight: f64,
+    /// Amplitude of the uniform random noise `w_noise`, >= 0 (default 0.5).
+    pub noise: f64,
+    /// Iterations during which a new tour counts as fresh (default 5).
+    pub fresh_window: u64,
+    /// Half-life of the staleness count, in iterations, > 0 (default 20).
+    pub half_life: f64,
+}
+
+impl Default for PotentialParams {
     fn default() -> Self {
         Self {
-            w_geo: 1.0,
-            w_mix: 1.0,
-            w_stale: 1.0,
-            w_slack: 0.5,
-            w_noise: 0.5,
+            geometry_weight: 1.0,
+            mix_weight: 1.0,
+            staleness_weight: 1.0,
+            slack_weight: 0.5,
+            noise: 0.5,
             fresh_window: 5,
             half_life: 20.0,
-            tours: HashMap::new(),
-            sgs: HashMap::new(),
         }
     }
 }
 
+impl Params for PotentialParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.non_negative("geometry_weight", self.geometry_weight)?;
+        c.non_negative("mix_weight", self.mix_weight)?;
+        c.non_negative("staleness_weight", self.staleness_weight)?;
+        c.non_negative("slack_weight", self.slack_weight)?;
+        c.non_negative("noise", self.noise)?;
+        c.positive("half_life", self.half_life)
+    }
+}
+
 impl PotentialScorer {
-    /// Weight of the geometric-inefficiency term (default 1).
-    pub fn with_geometry_weight(mut self, w: f64) -> Self {
-        self.w_geo = w;
-        self
+    /// The scorer with `params`, or the first value out of range.
+    pub fn new(params: PotentialParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self {
+            params,
+            tours: HashMap::new(),
+            sgs: HashMap::new(),
+        })
     }
 
-    /// Weight of the fresh/settled mix term (default 1).
-    pub fn with_mix_weight(mut self, w: f64) -> Self {
-        self.w_mix = w;
-        self
-    }
-
-    /// Weight of the staleness penalty (default 1).
-    pub fn with_staleness_weight(mut self, w: f64) -> Self {
-        self.w_stale = w;
-        self
-    }
-
-    /// Weight of the spare-vehicle indicator (default 0.5).
-    pub fn with_slack_weight(mut self, w: f64) -> Self {
-        self.w_slack = w;
-        self
-    }
-
-    /// Amplitude of the uniform random noise (default 0.5).
-    pub fn with_noise(mut self, w: f64) -> Self {
-        self.w_noise = w;
-        self
-    }
-
-    /// Iterations during which a new tour counts as fresh (default 5).
-    pub fn with_fresh_window(mut self, iterations: u64) -> Self {
-        self.fresh_window = iterations;
-        self
-    }
-
-    /// Half-life of the staleness count, in iterations (default 20).
-    ///
-    /// Values below 1e-9 (and NaN) count as 1e-9.
-    pub fn with_half_life(mut self, iterations: f64) -> Self {
-        self.half_life = iterations.max(1e-9);
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &PotentialParams {
+        &self.params
     }
 
     /// Records the current tours; returns `(radial, fresh)` per tour id.
@@ -180,7 +176,7 @@ impl PotentialScorer {
             memo.last_seen = iteration;
             let fresh = memo
                 .first_seen
-                .is_some_and(|f| iteration < f + self.fresh_window);
+                .is_some_and(|f| iteration < f + self.params.fresh_window);
             info.push(TourInfo {
                 radial: memo.radial,
                 fresh,
@@ -197,7 +193,7 @@ impl PotentialScorer {
             }
         }
         if self.tours.len() > 4 * state.tours().len() + 1024 {
-            let keep = 4 * self.fresh_window.max(10);
+            let keep = 4 * self.params.fresh_window.max(10);
             self.tours.retain(|_, m| m.last_seen + keep >= iteration);
         }
         info
@@ -256,7 +252,7 @@ impl PotentialScorer {
                     last_seen: iteration,
                 });
                 let since = iteration.saturating_sub(memo.last_seen) as f64;
-                let earlier = memo.count * (-since / self.half_life).exp2();
+                let earlier = memo.count * (-since / self.params.half_life).exp2();
                 memo.count = earlier + 1.0;
                 memo.last_seen = iteration;
                 let vehicles = load.div_ceil(capacity) as usize;
@@ -270,7 +266,7 @@ impl PotentialScorer {
             })
             .collect();
         if self.sgs.len() > 4 * subgraphs.len() + 1024 {
-            let keep = (8.0 * self.half_life) as u64;
+            let keep = (8.0 * self.params.half_life) as u64;
             self.sgs.retain(|_, m| m.last_seen + keep >= iteration);
         }
         signals
@@ -314,9 +310,9 @@ impl Scorer for PotentialScorer {
             .zip(z)
             .map(|(s, z)| {
                 let p = s.fresh_share;
-                self.w_geo * z + self.w_mix * 4.0 * p * (1.0 - p) - self.w_stale * s.staleness
-                    + self.w_slack * s.slack
-                    + self.w_noise * rng.random::<f64>()
+                self.params.geometry_weight * z + self.params.mix_weight * 4.0 * p * (1.0 - p) - self.params.staleness_weight * s.staleness
+                    + self.params.slack_weight * s.slack
+                    + self.params.noise * rng.random::<f64>()
             })
             .collect()
     }
@@ -378,7 +374,11 @@ mod tests {
             SubGraph::new(&state, vec![0, 1]),
             SubGraph::new(&state, vec![2, 3]),
         ];
-        let mut scorer = PotentialScorer::default().with_noise(0.0);
+        let mut scorer = PotentialScorer::new(PotentialParams {
+            noise: 0.0,
+            ..PotentialParams::default()
+        })
+        .unwrap();
         let mut rng = SolverRng::seed_from_u64(0);
         let first = scorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
         assert!(first[1] > first[0], "{first:?}");
@@ -394,11 +394,14 @@ mod tests {
     #[test]
     fn fresh_tours_next_to_old_ones_score_higher() {
         let (problem, mut state) = setup(2);
-        let mut scorer = PotentialScorer::default()
-            .with_noise(0.0)
-            .with_geometry_weight(0.0)
-            .with_staleness_weight(0.0)
-            .with_slack_weight(0.0);
+        let mut scorer = PotentialScorer::new(PotentialParams {
+            noise: 0.0,
+            geometry_weight: 0.0,
+            staleness_weight: 0.0,
+            slack_weight: 0.0,
+            ..PotentialParams::default()
+        })
+        .unwrap();
         let mut rng = SolverRng::seed_from_u64(0);
         let all = vec![SubGraph::new(&state, vec![0, 1, 2, 3])];
         assert_eq!(
@@ -430,11 +433,14 @@ mod tests {
         for (capacity, expected) in [(2, 0.0), (4, 0.5)] {
             let (problem, state) = setup(capacity);
             let sgs = vec![SubGraph::new(&state, vec![0, 1])];
-            let mut scorer = PotentialScorer::default()
-                .with_noise(0.0)
-                .with_geometry_weight(0.0)
-                .with_staleness_weight(0.0)
-                .with_mix_weight(0.0);
+            let mut scorer = PotentialScorer::new(PotentialParams {
+                noise: 0.0,
+                geometry_weight: 0.0,
+                staleness_weight: 0.0,
+                mix_weight: 0.0,
+                ..PotentialParams::default()
+            })
+            .unwrap();
             let s = scorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
             assert_eq!(s, vec![expected]);
         }

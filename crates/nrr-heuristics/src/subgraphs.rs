@@ -5,8 +5,10 @@
 //! with no tour, none.
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{Problem, SolverRng, SubGraph, SubGraphBuilder, TourId, WorkingSolution};
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
 use std::num::NonZero;
 
@@ -36,20 +38,42 @@ const BRUTE_FORCE_TOURS: usize = 128;
 ///   [`SubGraph::key`]) are removed.
 ///
 /// Matrix-only instances have no angles: tours are then swept in their id order.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SweepSubGraphs {
-    target: usize,
-    tolerance: f64,
-    disjoint: bool,
-    starts: usize,
-    min_tours: usize,
-    max_customers: usize,
-    max_share: f64,
+    params: SweepSgParams,
 }
 
-impl Default for SweepSubGraphs {
-    /// `n_target = 100`, tolerance 0.15, disjoint, 8 starts when not disjoint, at least 2
-    /// tours per SG.
+/// Parameters of [`SweepSubGraphs`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SweepSgParams {
+    /// Target SG size in customers, the paper's `n_target`, at least 1 (default 100).
+    pub target: usize,
+    /// Relative size tolerance around the target, in [0, 1] (default 0.15).
+    pub tolerance: f64,
+    /// One partitioning sweep (`true`, default) or several overlapping ones (`false`).
+    pub disjoint: bool,
+    /// Number of start tours in non-disjoint mode, at least 1 (default 8; each swept both
+    /// ways).
+    pub starts: usize,
+    /// Fewest tours an SG is closed with, at least 1 (default 2), whatever its size: on
+    /// instances with long tours the size target alone would pair two tours, leaving the
+    /// sub-solver almost nothing to exchange; a larger minimum sizes SGs in tours there.
+    pub min_tours: usize,
+    /// Largest SG in customers that the tour minimum may build, at least 1 (default: no
+    /// limit): an SG of at least 2 tours is closed before a tour that would take it past this
+    /// size, whatever `min_tours` asks. Sub-solvers keep an `SG²` distance matrix, so this
+    /// bounds their memory on instances with very long tours.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_customers: Option<usize>,
+    /// Share of the instance's customers up to which the tour minimum may grow an SG past its
+    /// size target, in [0, 1] (default 1: no limit). At `1/8`, an instance keeps about 8 SGs
+    /// or more: on X instances of 500–1,000 customers the tour minimum then never applies and
+    /// their SGs stay at the size target, while 30,000 customers allow SGs of up to 3,750.
+    pub max_share: f64,
+}
+
+impl Default for SweepSgParams {
     fn default() -> Self {
         Self {
             target: DEFAULT_TARGET,
@@ -57,83 +81,65 @@ impl Default for SweepSubGraphs {
             disjoint: true,
             starts: 8,
             min_tours: 2,
-            max_customers: usize::MAX,
+            max_customers: None,
             max_share: 1.0,
         }
     }
 }
 
-impl SweepSubGraphs {
-    /// Target SG size in customers (default 100).
-    ///
-    /// A target of 0 is raised to 1.
-    pub fn with_target(mut self, target: usize) -> Self {
-        self.target = target.max(1);
-        self
-    }
-
-    /// Relative size tolerance around the target (default 0.15).
-    ///
-    /// Clamped into [0, 1] (NaN counts as 0).
-    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = crate::clamp_nan_low(tolerance, 0.0, 1.0);
-        self
-    }
-
-    /// One partitioning sweep (`true`, default) or several overlapping ones (`false`).
-    pub fn with_disjoint(mut self, disjoint: bool) -> Self {
-        self.disjoint = disjoint;
-        self
-    }
-
-    /// Fewest tours an SG is closed with (default 2, at least 1), whatever its size: on
-    /// instances with long tours the size target alone would pair two tours, leaving the
-    /// sub-solver almost nothing to exchange; a larger minimum sizes SGs in tours there.
-    ///
-    /// 0 is raised to 1.
-    pub fn with_min_tours(mut self, tours: usize) -> Self {
-        self.min_tours = tours.max(1);
-        self
-    }
-
-    /// Largest SG in customers that the tour minimum may build (default: no limit): an SG of
-    /// at least 2 tours is closed before a tour that would take it past this size, whatever
-    /// [`Self::with_min_tours`] asks. Sub-solvers keep an `SG²` distance matrix, so this bounds
-    /// their memory on instances with very long tours.
-    ///
-    /// 0 is raised to 1.
-    pub fn with_max_customers(mut self, customers: usize) -> Self {
-        self.max_customers = customers.max(1);
-        self
-    }
-
-    /// Share of the instance's customers up to which the tour minimum may grow an SG past its
-    /// size target (default 1: no limit). At `1/8`, an instance keeps about 8 SGs or more: on
-    /// X instances of 500–1,000 customers the tour minimum then never applies and their SGs
-    /// stay at the size target, while 30,000 customers allow SGs of up to 3,750.
-    ///
-    /// Clamped into [0, 1] (NaN counts as 0).
-    pub fn with_max_share(mut self, share: f64) -> Self {
-        self.max_share = crate::clamp_nan_low(share, 0.0, 1.0);
-        self
-    }
-
-    /// Number of start tours in non-disjoint mode (default 8; each swept both ways).
-    ///
-    /// 0 is raised to 1.
-    pub fn with_starts(mut self, starts: usize) -> Self {
-        self.starts = starts.max(1);
-        self
-    }
-
-    /// The closing rule for an instance whose tours have `total` customers.
-    pub(crate) fn closing_rule(&self, total: usize) -> ClosingRule {
-        ClosingRule::new(
+impl Params for SweepSgParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        check_closing(
+            c,
             self.target,
             self.tolerance,
             self.min_tours,
             self.max_customers,
             self.max_share,
+        )?;
+        c.at_least("starts", self.starts as u64, 1)
+    }
+}
+
+/// The ranges of the closing-rule keys shared by the sweep and adjacency SGs.
+pub(crate) fn check_closing(
+    c: &Check,
+    target: usize,
+    tolerance: f64,
+    min_tours: usize,
+    max_customers: Option<usize>,
+    max_share: f64,
+) -> Result<(), ParamError> {
+    c.at_least("target", target as u64, 1)?;
+    c.range("tolerance", tolerance, 0.0, 1.0)?;
+    c.at_least("min_tours", min_tours as u64, 1)?;
+    if let Some(m) = max_customers {
+        c.at_least("max_customers", m as u64, 1)?;
+    }
+    c.range("max_share", max_share, 0.0, 1.0)
+}
+
+impl SweepSubGraphs {
+    /// The builder with `params`, or the first value out of range.
+    pub fn new(params: SweepSgParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &SweepSgParams {
+        &self.params
+    }
+
+    /// The closing rule for an instance whose tours have `total` customers.
+    fn closing_rule(&self, total: usize) -> ClosingRule {
+        let p = &self.params;
+        ClosingRule::new(
+            p.target,
+            p.tolerance,
+            p.min_tours,
+            p.max_customers,
+            p.max_share,
             total,
         )
     }
@@ -190,11 +196,11 @@ pub(crate) struct ClosingRule {
 }
 
 impl ClosingRule {
-    fn new(
+    pub(crate) fn new(
         target: usize,
         tolerance: f64,
         min_tours: usize,
-        max_customers: usize,
+        max_customers: Option<usize>,
         max_share: f64,
         total: usize,
     ) -> Self {
@@ -206,7 +212,7 @@ impl ClosingRule {
             // The tour minimum may grow an SG up to this size, the size target always.
             grow_cap: (max_share * total as f64).max(hi),
             min_tours,
-            max_customers,
+            max_customers: max_customers.unwrap_or(usize::MAX),
         }
     }
 
@@ -276,10 +282,10 @@ impl SubGraphBuilder for SweepSubGraphs {
         let sizes: Vec<usize> = state.tours().iter().map(|t| t.len()).collect();
         let offset = rng.random_range(0..tours);
         let forward = |s: usize| order[s..].iter().chain(&order[..s]).copied();
-        if self.disjoint {
+        if self.params.disjoint {
             return unique_subgraphs(state, self.group(forward(offset), &sizes));
         }
-        let starts = self.starts.min(tours);
+        let starts = self.params.starts.min(tours);
         let mut groups = Vec::new();
         for j in 0..starts {
             let s = (offset + j * tours / starts) % tours;
@@ -349,23 +355,40 @@ fn nearest_tours(problem: &Problem, state: &WorkingSolution, k: usize) -> Vec<Ve
 
 /// Tour-kNN SG construction (the paper's RR baseline): each tour together with its `k = 8`
 /// nearest tours by centre distance; duplicate SGs (same [`SubGraph::key`]) removed.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Default)]
 pub struct TourKnn {
-    k: usize,
+    params: TourKnnParams,
 }
 
-impl Default for TourKnn {
-    /// `k = 8` neighbours per tour (reference).
+/// Parameters of [`TourKnn`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct TourKnnParams {
+    /// Number of neighbouring tours added to each tour (default 8, the reference's).
+    pub k: usize,
+}
+
+impl Default for TourKnnParams {
     fn default() -> Self {
         Self { k: 8 }
     }
 }
 
+impl Params for TourKnnParams {
+    fn check(&self, _: &mut Check) -> Result<(), ParamError> {
+        Ok(())
+    }
+}
+
 impl TourKnn {
-    /// Number of neighbouring tours added to each tour (default 8).
-    pub fn with_k(mut self, k: usize) -> Self {
-        self.k = k;
-        self
+    /// The builder with `params` (every value is in range).
+    pub fn new(params: TourKnnParams) -> Self {
+        Self { params }
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &TourKnnParams {
+        &self.params
     }
 }
 
@@ -380,7 +403,7 @@ impl SubGraphBuilder for TourKnn {
         state: &WorkingSolution,
         _rng: &mut SolverRng,
     ) -> Vec<SubGraph> {
-        let groups = nearest_tours(problem, state, self.k)
+        let groups = nearest_tours(problem, state, self.params.k)
             .into_iter()
             .enumerate()
             .map(|(t, mut near)| {
@@ -393,7 +416,8 @@ impl SubGraphBuilder for TourKnn {
 }
 
 /// How [`AddNn`] decides how many neighbouring tours to add.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum AddNnRule {
     /// Add nearest tours one at a time while that brings the SG size closer to `n_target`
     /// (i.e. while `size + next / 2 < n_target`), at least one when there is another tour.
@@ -408,14 +432,22 @@ pub enum AddNnRule {
 ///
 /// With [`AddNnRule::Closest`] (default, the paper's description) the candidates are the
 /// `2 · ⌈n_target / median tour size⌉ + 2` nearest tours; an SG stops early when they run out.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct AddNn {
-    target: usize,
-    rule: AddNnRule,
+    params: AddNnParams,
 }
 
-impl Default for AddNn {
-    /// `n_target = 100`, [`AddNnRule::Closest`].
+/// Parameters of [`AddNn`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct AddNnParams {
+    /// Target SG size in customers, at least 1 (default 100).
+    pub target: usize,
+    /// How many tours are added (default [`AddNnRule::Closest`]).
+    pub rule: AddNnRule,
+}
+
+impl Default for AddNnParams {
     fn default() -> Self {
         Self {
             target: DEFAULT_TARGET,
@@ -424,19 +456,22 @@ impl Default for AddNn {
     }
 }
 
+impl Params for AddNnParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        c.at_least("target", self.target as u64, 1)
+    }
+}
+
 impl AddNn {
-    /// Target SG size in customers (default 100).
-    ///
-    /// A target of 0 is raised to 1.
-    pub fn with_target(mut self, target: usize) -> Self {
-        self.target = target.max(1);
-        self
+    /// The builder with `params`, or the first value out of range.
+    pub fn new(params: AddNnParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
     }
 
-    /// How many tours are added (default [`AddNnRule::Closest`]).
-    pub fn with_rule(mut self, rule: AddNnRule) -> Self {
-        self.rule = rule;
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &AddNnParams {
+        &self.params
     }
 }
 
@@ -458,18 +493,18 @@ impl SubGraphBuilder for AddNn {
         let mut sizes: Vec<usize> = tours.iter().map(|t| t.len()).collect();
         let mid = sizes.len() / 2;
         let median = *sizes.select_nth_unstable(mid).1 as f64;
-        let per = (self.target as f64 / median.max(1.0)).ceil() as usize;
-        let k = match self.rule {
+        let per = (self.params.target as f64 / median.max(1.0)).ceil() as usize;
+        let k = match self.params.rule {
             AddNnRule::Closest => 2 * per + 2,
             AddNnRule::ReferenceK => per,
         };
-        let target = self.target as f64;
+        let target = self.params.target as f64;
         let groups = nearest_tours(problem, state, k)
             .into_iter()
             .enumerate()
             .map(|(t, near)| {
                 let mut group = vec![t];
-                if self.rule == AddNnRule::ReferenceK {
+                if self.params.rule == AddNnRule::ReferenceK {
                     group.extend(near);
                     return group;
                 }
@@ -492,6 +527,11 @@ impl SubGraphBuilder for AddNn {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The sweep SGs of `params` (valid in every test).
+    fn sweep(params: SweepSgParams) -> SweepSubGraphs {
+        SweepSubGraphs::new(params).unwrap()
+    }
     use nalgebra::Point2;
     use nrr_core::{Instance, Metric, Solution};
     use rand::SeedableRng;
@@ -553,8 +593,10 @@ mod tests {
     fn non_disjoint_sweep_has_no_duplicates() {
         let (problem, state) = sectors(40, 10);
         let mut rng = SolverRng::seed_from_u64(3);
-        let sgs = SweepSubGraphs::default()
-            .with_disjoint(false)
+        let sgs = sweep(SweepSgParams {
+            disjoint: false,
+            ..SweepSgParams::default()
+        })
             .build(&problem, &state, &mut rng);
         assert!(sgs.len() > 4);
         let keys: HashSet<u64> = sgs.iter().map(SubGraph::key).collect();
@@ -574,10 +616,17 @@ mod tests {
         // 23 tours of 120 customers: the 200-customer target alone pairs them.
         let (problem, state) = sectors(23, 120);
         let mut rng = SolverRng::seed_from_u64(5);
-        let by_size = SweepSubGraphs::default().with_target(200);
-        let pairs = by_size.clone().build(&problem, &state, &mut rng);
+        let by_size = SweepSgParams {
+            target: 200,
+            ..SweepSgParams::default()
+        };
+        let pairs = sweep(by_size.clone()).build(&problem, &state, &mut rng);
         assert!(pairs.iter().all(|g| g.tours().len() <= 3));
-        let mut by_tours = by_size.clone().with_min_tours(5);
+        let five = SweepSgParams {
+            min_tours: 5,
+            ..by_size.clone()
+        };
+        let mut by_tours = sweep(five.clone());
         let sgs = by_tours.build(&problem, &state, &mut rng);
         let mut count = [0; 23];
         for g in &sgs {
@@ -592,11 +641,18 @@ mod tests {
         let lens: Vec<usize> = groups.iter().map(Vec::len).collect();
         assert_eq!(lens, vec![5, 5, 5, 8]);
         // A size cap closes SGs before the tour minimum is reached.
-        let capped = by_tours.with_max_customers(400).group(0..23, &[120; 23]);
+        let capped = sweep(SweepSgParams {
+            max_customers: Some(400),
+            ..five.clone()
+        })
+        .group(0..23, &[120; 23]);
         let lens: Vec<usize> = capped.iter().map(Vec::len).collect();
         assert_eq!(lens, [vec![3; 7], vec![2]].concat());
         // So does a share of the instance: 23 × 120 / 8 = 345 customers, below 3 tours.
-        let shared = by_size.with_min_tours(5).with_max_share(0.125);
+        let shared = sweep(SweepSgParams {
+            max_share: 0.125,
+            ..five
+        });
         let lens: Vec<usize> = shared
             .group(0..23, &[120; 23])
             .iter()
@@ -650,8 +706,11 @@ mod tests {
         for g in AddNn::default().build(&problem, &state, &mut rng) {
             assert_eq!(g.num_customers(), 100);
         }
-        for g in AddNn::default()
-            .with_rule(AddNnRule::ReferenceK)
+        for g in AddNn::new(AddNnParams {
+            rule: AddNnRule::ReferenceK,
+            ..AddNnParams::default()
+        })
+        .unwrap()
             .build(&problem, &state, &mut rng)
         {
             assert_eq!(g.num_customers(), 110);
@@ -664,7 +723,10 @@ mod tests {
         let mut rng = SolverRng::seed_from_u64(6);
         let builders: Vec<Box<dyn SubGraphBuilder>> = vec![
             Box::new(SweepSubGraphs::default()),
-            Box::new(SweepSubGraphs::default().with_disjoint(false)),
+            Box::new(sweep(SweepSgParams {
+                disjoint: false,
+                ..SweepSgParams::default()
+            })),
             Box::new(TourKnn::default()),
             Box::new(AddNn::default()),
         ];

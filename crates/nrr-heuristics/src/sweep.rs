@@ -1,12 +1,15 @@
 //! The sweep initial solution (Gillett & Miller 1974).
 
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
     DEPOT, InitialSolution, Instance, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
     route_cost,
 };
+use serde::{Deserialize, Serialize};
 
 /// Which way the beam turns around the depot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum SweepDirection {
     /// Counter-clockwise (increasing polar angle).
     Forward,
@@ -21,7 +24,7 @@ pub enum SweepDirection {
 ///
 /// Each route is then improved by 2-opt (the reference sweep routes every cluster with a TSP
 /// local search; routes longer than [`Sweep::TWO_OPT_MAX_LEN`] keep their sweep order), unless
-/// disabled with [`Sweep::with_two_opt`].
+/// disabled with [`SweepParams::two_opt`].
 ///
 /// **Rotating start.** The first call starts the beam at the customer of smallest angle (as
 /// the reference's initial solution). Every later call starts at another customer: call `c`
@@ -30,21 +33,35 @@ pub enum SweepDirection {
 /// with a rotating seed node. The random number generator is not used.
 ///
 /// Needs coordinates: matrix-only instances get a [`StrategyError`].
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Sweep {
-    direction: SweepDirection,
-    two_opt: bool,
+    params: SweepParams,
     calls: u64,
 }
 
-impl Default for Sweep {
-    /// Both directions, 2-opt on, first start at the smallest angle.
+/// Parameters of [`Sweep`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SweepParams {
+    /// The direction of the beam (default [`SweepDirection::Both`]).
+    pub direction: SweepDirection,
+    /// Whether each route is improved by 2-opt, up to [`Sweep::TWO_OPT_MAX_LEN`] customers
+    /// (default `true`).
+    pub two_opt: bool,
+}
+
+impl Default for SweepParams {
     fn default() -> Self {
         Self {
             direction: SweepDirection::Both,
             two_opt: true,
-            calls: 0,
         }
+    }
+}
+
+impl Params for SweepParams {
+    fn check(&self, _: &mut Check) -> Result<(), ParamError> {
+        Ok(())
     }
 }
 
@@ -52,16 +69,14 @@ impl Sweep {
     /// Routes longer than this keep their sweep order (2-opt there costs `O(len²)` per pass).
     pub const TWO_OPT_MAX_LEN: usize = 1000;
 
-    /// Sets the direction of the beam (default [`SweepDirection::Both`]).
-    pub fn with_direction(mut self, direction: SweepDirection) -> Self {
-        self.direction = direction;
-        self
+    /// The sweep with `params` (every value is in range), first start at the smallest angle.
+    pub fn new(params: SweepParams) -> Self {
+        Self { params, calls: 0 }
     }
 
-    /// Whether each route is improved by 2-opt (default `true`).
-    pub fn with_two_opt(mut self, two_opt: bool) -> Self {
-        self.two_opt = two_opt;
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &SweepParams {
+        &self.params
     }
 
     /// The sweep solution starting at position `start` of the angular order (taken modulo
@@ -77,7 +92,7 @@ impl Sweep {
         let order = angular_order(inst);
         let start = start % order.len();
         let forward = || order[start..].iter().chain(&order[..start]).copied();
-        let candidates: Vec<Vec<Route>> = match self.direction {
+        let candidates: Vec<Vec<Route>> = match self.params.direction {
             SweepDirection::Forward => vec![self.cut(inst, forward())],
             SweepDirection::Backward => vec![self.cut(inst, backward(&order, start))],
             SweepDirection::Both => vec![
@@ -110,7 +125,7 @@ impl Sweep {
         if !current.is_empty() {
             routes.push(current);
         }
-        if self.two_opt {
+        if self.params.two_opt {
             for r in &mut routes {
                 if r.len() <= Self::TWO_OPT_MAX_LEN {
                     two_opt(inst, r);
@@ -218,7 +233,10 @@ mod tests {
     #[test]
     fn routes_are_angular_sectors() {
         let inst = circle(12, 3);
-        let sweep = Sweep::default().with_direction(SweepDirection::Forward);
+        let sweep = Sweep::new(SweepParams {
+            direction: SweepDirection::Forward,
+            ..SweepParams::default()
+        });
         let routes = sweep.routes_from(&inst, 0).unwrap();
         assert_eq!(routes.len(), 4);
         let sol = Solution::new(routes.clone());
@@ -235,7 +253,10 @@ mod tests {
     #[test]
     fn restarts_rotate_the_start() {
         let problem = Problem::new(circle(30, 4));
-        let mut sweep = Sweep::default().with_direction(SweepDirection::Forward);
+        let mut sweep = Sweep::new(SweepParams {
+            direction: SweepDirection::Forward,
+            ..SweepParams::default()
+        });
         let mut rng = SolverRng::seed_from_u64(0);
         let a = sweep.initial(&problem, &mut rng).unwrap();
         let b = sweep.initial(&problem, &mut rng).unwrap();

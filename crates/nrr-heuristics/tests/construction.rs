@@ -7,8 +7,8 @@ use nrr_core::{
     SolverRng, SubGraph, SubGraphBuilder, WorkingSolution,
 };
 use nrr_heuristics::{
-    AddNn, AddNnRule, PotentialScorer, RandomScorer, Savings, Sweep, SweepDirection,
-    SweepSubGraphs, TourKnn,
+    AddNn, AddNnParams, AddNnRule, PotentialScorer, RadialWeights, RandomScorer, Savings,
+    SavingsParams, Sweep, SweepDirection, SweepParams, SweepSgParams, SweepSubGraphs, TourKnn,
 };
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
@@ -91,17 +91,24 @@ fn check_builders(problem: &Problem, state: &WorkingSolution, rng: &mut SolverRn
     if problem.instance().has_coordinates() {
         assert_sweep_sizes(state, &sgs, 100.0);
     }
-    let sgs = SweepSubGraphs::default()
-        .with_target(40)
-        .with_disjoint(false)
-        .build(problem, state, rng);
+    let sgs = SweepSubGraphs::new(SweepSgParams {
+        target: 40,
+        disjoint: false,
+        ..SweepSgParams::default()
+    })
+    .unwrap()
+    .build(problem, state, rng);
     assert_valid_sgs(state, &sgs);
     let sgs = TourKnn::default().build(problem, state, rng);
     assert_valid_sgs(state, &sgs);
     assert!(sgs.len() <= tours);
     assert!(sgs.iter().all(|g| g.tours().len() == tours.min(9)));
     for rule in [AddNnRule::Closest, AddNnRule::ReferenceK] {
-        let sgs = AddNn::default().with_rule(rule).build(problem, state, rng);
+        let params = AddNnParams {
+            rule,
+            ..AddNnParams::default()
+        };
+        let sgs = AddNn::new(params).unwrap().build(problem, state, rng);
         assert_valid_sgs(state, &sgs);
         assert!(!sgs.is_empty() || tours == 0);
     }
@@ -216,15 +223,12 @@ proptest! {
         let problem = Problem::new(random_instance(seed, n, max_demand, capacity));
         let inst = problem.instance();
         let mut rng = SolverRng::seed_from_u64(seed);
-        let savings = Savings::default()
-            .with_lambda(lambda)
-            .with_mu(mu)
-            .initial(&problem, &mut rng)
-            .unwrap();
+        let params = SavingsParams { lambda, mu: RadialWeights::One(mu), ..SavingsParams::default() };
+        let savings = Savings::new(params).unwrap().initial(&problem, &mut rng).unwrap();
         prop_assert!(savings.validate(inst).is_ok());
         let mut sweep = Sweep::default();
         for direction in [SweepDirection::Both, SweepDirection::Forward, SweepDirection::Backward] {
-            sweep = sweep.with_direction(direction);
+            sweep = Sweep::new(SweepParams { direction, ..SweepParams::default() });
             let s = sweep.initial(&problem, &mut rng).unwrap();
             prop_assert!(s.validate(inst).is_ok());
         }

@@ -2,9 +2,11 @@
 //! feasible and its reported cost equal to the recomputed one.
 
 use nalgebra::Point2;
-use nrr_core::select::{Disjoint, Greedy, Multi, Sampling};
+use nrr_core::select::{Disjoint, DisjointParams, Greedy, Multi, MultiParams, Sampling};
 use nrr_core::*;
-use nrr_heuristics::accept::{HillClimbing, SimulatedAnnealing, ThresholdAccepting};
+use nrr_heuristics::accept::{
+    HillClimbing, SimulatedAnnealing, SimulatedAnnealingParams, ThresholdAccepting, ThresholdParams,
+};
 use nrr_heuristics::*;
 use proptest::prelude::*;
 
@@ -27,14 +29,22 @@ fn init(i: u8) -> Box<dyn InitialSolution> {
 
 fn builder(i: u8) -> Box<dyn SubGraphBuilder> {
     match i % 4 {
-        0 => Box::new(SweepSubGraphs::default().with_target(20)),
-        1 => Box::new(
-            SweepSubGraphs::default()
-                .with_target(20)
-                .with_disjoint(false),
+        0 | 1 => Box::new(
+            SweepSubGraphs::new(SweepSgParams {
+                target: 20,
+                disjoint: i % 4 == 0,
+                ..SweepSgParams::default()
+            })
+            .unwrap(),
         ),
-        2 => Box::new(TourKnn::default().with_k(3)),
-        _ => Box::new(AddNn::default().with_target(20)),
+        2 => Box::new(TourKnn::new(TourKnnParams { k: 3 })),
+        _ => Box::new(
+            AddNn::new(AddNnParams {
+                target: 20,
+                ..AddNnParams::default()
+            })
+            .unwrap(),
+        ),
     }
 }
 
@@ -50,23 +60,41 @@ fn selector(i: u8) -> Box<dyn Selector> {
     match i % 4 {
         0 => Box::new(Greedy),
         1 => Box::new(Sampling::default()),
-        2 => Box::new(Multi::default().with_count(3)),
-        _ => Box::new(Disjoint::default().with_max(4)),
+        2 => Box::new(
+            Multi::new(MultiParams {
+                count: 3,
+                ..MultiParams::default()
+            })
+            .unwrap(),
+        ),
+        _ => Box::new(Disjoint::new(DisjointParams { max: 4 }).unwrap()),
     }
 }
 
 fn recreate(i: u8) -> Box<dyn Recreate> {
     match i % 2 {
         0 => Box::new(BestInsertion::default()),
-        _ => Box::new(SisrRecreate::default().with_iterations(IterationBudget::Fixed(50))),
+        _ => Box::new(
+            SisrRecreate::new(SisrParams {
+                iterations: IterationBudget::Fixed(50),
+                ..SisrParams::default()
+            })
+            .unwrap(),
+        ),
     }
 }
 
 fn acceptance(i: u8) -> Box<dyn Acceptance> {
     match i % 3 {
-        0 => Box::new(SimulatedAnnealing::default().with_initial(1.0)),
+        0 => Box::new(
+            SimulatedAnnealing::new(SimulatedAnnealingParams {
+                initial: 1.0,
+                ..SimulatedAnnealingParams::default()
+            })
+            .unwrap(),
+        ),
         1 => Box::new(HillClimbing),
-        _ => Box::new(ThresholdAccepting::default().with_initial(1.0)),
+        _ => Box::new(ThresholdAccepting::new(ThresholdParams { initial: 1.0 }).unwrap()),
     }
 }
 

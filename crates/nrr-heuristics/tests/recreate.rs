@@ -9,7 +9,9 @@ use nrr_core::{
     ScoreContext, Scorer, Solution, SolverRng, Stop, StrategyError, SubGraph, SubGraphBuilder,
     SubProblem, WorkingSolution,
 };
-use nrr_heuristics::recreate::{BestInsertion, InsertionOrder, IterationBudget, SisrRecreate};
+use nrr_heuristics::recreate::{
+    BestInsertion, BestInsertionParams, InsertionOrder, IterationBudget, SisrParams, SisrRecreate,
+};
 use proptest::prelude::*;
 use rand::seq::SliceRandom;
 use rand::{Rng, SeedableRng};
@@ -84,7 +86,32 @@ fn tolerance(cost: f64) -> f64 {
 }
 
 fn quick_sisr() -> SisrRecreate {
-    SisrRecreate::new().with_iterations(IterationBudget::Fixed(150))
+    fixed(150)
+}
+
+/// The sub-solver with parameters `params` (valid in every test).
+fn sisr_with(params: SisrParams) -> SisrRecreate {
+    SisrRecreate::new(params).unwrap()
+}
+
+/// The sub-solver with a fixed budget of `k` iterations.
+fn fixed(k: u64) -> SisrRecreate {
+    sisr_with(fixed_params(k))
+}
+
+/// The default parameters with a fixed budget of `k` iterations.
+fn fixed_params(k: u64) -> SisrParams {
+    SisrParams {
+        iterations: IterationBudget::Fixed(k),
+        ..SisrParams::default()
+    }
+}
+
+/// Best insertion, farthest customer first.
+fn farthest_first() -> BestInsertion {
+    BestInsertion::new(BestInsertionParams {
+        order: InsertionOrder::FarthestFirst,
+    })
 }
 
 proptest! {
@@ -107,11 +134,8 @@ proptest! {
         let batch = sub_problems(&inst, &start, groups, seed ^ 2);
         let mut rng = SolverRng::seed_from_u64(seed ^ 3);
 
-        let inserted = BestInsertion::new().recreate(&batch, None, &mut rng).unwrap();
-        let farthest = BestInsertion::new()
-            .with_order(InsertionOrder::FarthestFirst)
-            .recreate(&batch, None, &mut rng)
-            .unwrap();
+        let inserted = BestInsertion::default().recreate(&batch, None, &mut rng).unwrap();
+        let farthest = farthest_first().recreate(&batch, None, &mut rng).unwrap();
         let solved = quick_sisr().recreate(&batch, None, &mut rng).unwrap();
         prop_assert_eq!(inserted.len(), batch.len());
         prop_assert_eq!(farthest.len(), batch.len());
@@ -140,7 +164,7 @@ proptest! {
         let start = start_solution(&inst, singletons, seed);
         let batch = sub_problems(&inst, &start, 3, seed);
         for recreate in [
-            &mut BestInsertion::new() as &mut dyn Recreate,
+            &mut BestInsertion::default() as &mut dyn Recreate,
             &mut quick_sisr(),
         ] {
             let a = recreate.recreate(&batch, None, &mut SolverRng::seed_from_u64(seed)).unwrap();
@@ -163,7 +187,7 @@ fn results_do_not_depend_on_the_thread_count() {
         pool.install(|| {
             let mut rng = SolverRng::seed_from_u64(5);
             let sisr = quick_sisr().recreate(&batch, None, &mut rng).unwrap();
-            let bi = BestInsertion::new()
+            let bi = BestInsertion::default()
                 .recreate(&batch, None, &mut rng)
                 .unwrap();
             (sisr, bi)
@@ -192,20 +216,20 @@ fn sub_solver_beats_construction_heuristics() {
     let inst = Instance::new("q", coords, demands, 50, Metric::RoundedEuclidean).unwrap();
     let singletons = start_solution(&inst, true, 0);
 
-    let insertion = BestInsertion::new()
+    let insertion = BestInsertion::default()
         .solve(&inst, &mut SolverRng::seed_from_u64(1))
         .cost(&inst);
-    let farthest = BestInsertion::new()
-        .with_order(InsertionOrder::FarthestFirst)
+    let farthest = farthest_first()
         .solve(&inst, &mut SolverRng::seed_from_u64(1))
         .cost(&inst);
-    let savings = SisrRecreate::new()
-        .with_iterations(IterationBudget::Fixed(0))
-        .with_local_search(false)
-        .solve(&inst, None, None, &mut SolverRng::seed_from_u64(1));
+    let savings = sisr_with(SisrParams {
+        local_search: false,
+        ..fixed_params(0)
+    })
+    .solve(&inst, None, None, &mut SolverRng::seed_from_u64(1));
     savings.validate(&inst).unwrap();
     let savings = savings.cost(&inst);
-    let sisr = SisrRecreate::new().solve(
+    let sisr = SisrRecreate::default().solve(
         &inst,
         Some(&singletons),
         None,
@@ -223,8 +247,7 @@ fn sub_solver_beats_construction_heuristics() {
         "sisr {sisr} vs best insertion {insertion} / farthest {farthest}"
     );
     // More iterations do not hurt on average; here a single instance, so only a weak check.
-    let longer = SisrRecreate::new()
-        .with_iterations(IterationBudget::Fixed(6000))
+    let longer = fixed(6000)
         .solve(
             &inst,
             Some(&singletons),
@@ -242,7 +265,7 @@ fn sub_solver_beats_construction_heuristics() {
 fn sub_solver_warm_start_and_deadline() {
     let inst = random_instance(60, 30, 9, Metric::RoundedEuclidean, 8);
     let start = start_solution(&inst, false, 9);
-    let sisr = SisrRecreate::new();
+    let sisr = SisrRecreate::default();
     // A deadline already passed: the warm start comes back untouched.
     let past = Instant::now() - Duration::from_millis(1);
     let mut rng = SolverRng::seed_from_u64(1);
@@ -254,9 +277,7 @@ fn sub_solver_warm_start_and_deadline() {
         sol.validate(&inst).unwrap();
     }
     // Zero iterations with the local search: a polish of the warm start, never worse.
-    let polished = SisrRecreate::new()
-        .with_iterations(IterationBudget::Fixed(0))
-        .solve(&inst, Some(&start), None, &mut rng);
+    let polished = fixed(0).solve(&inst, Some(&start), None, &mut rng);
     polished.validate(&inst).unwrap();
     assert!(polished.cost(&inst) < start.cost(&inst));
     // A single customer.
@@ -279,12 +300,15 @@ fn run_cooling_follows_the_sub_problems_progress() {
         sisr.recreate(&batch, None, &mut SolverRng::seed_from_u64(3))
             .unwrap()
     };
-    let sisr = || SisrRecreate::new().with_iterations(IterationBudget::Fixed(400));
+    let sisr = || fixed(400);
     // Without run cooling, progress changes nothing.
     assert_eq!(solve(&mut sisr(), 0.0), solve(&mut sisr(), 0.9));
     // With it, progress 0 is the plain schedule, and a late sub-problem anneals colder: other
     // moves are accepted, the result is still feasible and no worse than the warm start.
-    let mut cooled = sisr().with_run_cooling(0.0);
+    let mut cooled = sisr_with(SisrParams {
+        run_cooling: 0.0,
+        ..fixed_params(400)
+    });
     assert_eq!(solve(&mut cooled, 0.0), solve(&mut sisr(), 0.0));
     let late = solve(&mut cooled, 1.0);
     assert_ne!(late, solve(&mut sisr(), 1.0));
@@ -310,8 +334,12 @@ fn warm_up_shortens_the_early_sub_solves() {
         sisr.recreate(&batch, None, &mut SolverRng::seed_from_u64(3))
             .unwrap()
     };
-    let fixed = |k| SisrRecreate::new().with_iterations(IterationBudget::Fixed(k));
-    let warm = || fixed(1600).with_warm_up(0.5);
+    let warm = || {
+        sisr_with(SisrParams {
+            warm_up: 0.5,
+            ..fixed_params(1600)
+        })
+    };
     // Progress 0: 1/16 of the budget; 0.25: half; from 0.5 on: all of it.
     assert_eq!(solve(warm(), 0.0), solve(fixed(100), 0.0));
     assert_eq!(solve(warm(), 0.01), solve(fixed(100), 0.01));
@@ -337,23 +365,29 @@ fn deepening_grows_the_sub_solves_of_long_runs() {
             .unwrap()
     };
     let secs = |s| Some(Duration::from_secs(s));
-    let fixed = |k| SisrRecreate::new().with_iterations(IterationBudget::Fixed(k));
     // 50 s per thousand customers: 4 s for the 80 customers of the instance.
-    let after = Duration::from_secs(50);
-    let linear = || fixed(200).with_deepening(after, 1.0);
+    let deepened = |after: f64, power: f64, warm_up: f64| {
+        sisr_with(SisrParams {
+            deepen_after: after,
+            deepen_power: power,
+            warm_up,
+            ..fixed_params(200)
+        })
+    };
+    let linear = || deepened(50.0, 1.0, 0.0);
     // No time limit, or a budget up to 4 s: the plain budget.
     assert_eq!(solve(linear(), None, 0.5), solve(fixed(200), None, 0.5));
     assert_eq!(solve(linear(), secs(2), 0.5), solve(fixed(200), None, 0.5));
     assert_eq!(solve(linear(), secs(4), 0.5), solve(fixed(200), None, 0.5));
     // 16 s: four times the budget; with power 0.5, twice.
     assert_eq!(solve(linear(), secs(16), 0.5), solve(fixed(800), None, 0.5));
-    let root = fixed(200).with_deepening(after, 0.5);
+    let root = deepened(50.0, 0.5, 0.0);
     assert_eq!(solve(root, secs(16), 0.5), solve(fixed(400), None, 0.5));
     // It multiplies the warm-up's share: progress 0.25 of 0.5 is half of four times.
-    let both = linear().with_warm_up(0.5);
+    let both = deepened(50.0, 1.0, 0.5);
     assert_eq!(solve(both, secs(16), 0.25), solve(fixed(400), None, 0.25));
     // Off with a zero `after`.
-    let off = fixed(200).with_deepening(Duration::ZERO, 1.0);
+    let off = deepened(0.0, 1.0, 0.0);
     assert_eq!(solve(off, secs(600), 0.5), solve(fixed(200), None, 0.5));
     assert_ne!(solve(fixed(200), None, 0.5), solve(fixed(800), None, 0.5));
 }
@@ -363,11 +397,11 @@ fn budgets_and_names() {
     assert_eq!(IterationBudget::Fixed(7).for_customers(100), 7);
     assert_eq!(IterationBudget::PerCustomer(2.5).for_customers(3), 8);
     assert_eq!(
-        SisrRecreate::new().iterations(),
+        SisrRecreate::default().params().iterations,
         IterationBudget::PerCustomer(20.0)
     );
-    assert_eq!(BestInsertion::new().order(), InsertionOrder::Random);
-    assert_eq!(SisrRecreate::new().name(), "sisr");
+    assert_eq!(BestInsertion::default().params().order, InsertionOrder::Random);
+    assert_eq!(SisrRecreate::default().name(), "sisr");
 }
 
 // ---- a small engine run with both recreators -------------------------------------------
@@ -459,10 +493,8 @@ fn both_recreators_work_inside_the_engine() {
             .run()
             .expect("the engine runs")
     };
-    let bi = run(Box::new(BestInsertion::new()));
-    let sisr = run(Box::new(
-        SisrRecreate::new().with_iterations(IterationBudget::Fixed(300)),
-    ));
+    let bi = run(Box::new(BestInsertion::default()));
+    let sisr = run(Box::new(fixed(300)));
     for r in [&bi, &sisr] {
         r.solution.validate(problem.instance()).unwrap();
         assert!(r.cost < r.initial_cost);

@@ -19,8 +19,8 @@ use nrr_core::{
 };
 use nrr_data::{Distribution, GeneratorConfig, generate};
 use nrr_heuristics::Savings;
-use nrr_heuristics::recreate::{IterationBudget, SisrRecreate};
-use nrr_neural::{BackendKind, PomoModel, PomoRecreate};
+use nrr_heuristics::recreate::{IterationBudget, SisrParams, SisrRecreate};
+use nrr_neural::{BackendKind, PomoModel, PomoParams, PomoRecreate};
 use rand::SeedableRng;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -80,9 +80,12 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     );
     for (polish, aug) in polish_values.iter().flat_map(|&p| [(p, false), (p, true)]) {
         let model = PomoModel::load(&model_path, &backend)?;
-        let mut pomo = PomoRecreate::new(model)
-            .with_augmentation(aug)
-            .with_polish(polish);
+        let params = PomoParams {
+            augment: aug,
+            polish,
+            ..PomoParams::default()
+        };
+        let mut pomo = PomoRecreate::new(model, params)?;
         let t = Instant::now();
         let mut total = 0.0;
         for chunk in batch.chunks(16) {
@@ -103,8 +106,10 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         );
     }
     for per_customer in sisr {
-        let mut recreate =
-            SisrRecreate::new().with_iterations(IterationBudget::PerCustomer(per_customer));
+        let mut recreate = SisrRecreate::new(SisrParams {
+            iterations: IterationBudget::PerCustomer(per_customer),
+            ..SisrParams::default()
+        })?;
         let t = Instant::now();
         let mut total = 0.0;
         for chunk in batch.chunks(16) {

@@ -14,8 +14,8 @@
 use nrr_core::WorkingSolution;
 use nrr_core::{InitialSolution, Problem, Recreate, SolverRng, SubGraphBuilder, SubProblem};
 use nrr_heuristics::recreate::LocalSearchPolish;
-use nrr_heuristics::{Savings, SweepSubGraphs};
-use nrr_neural::{BackendKind, PomoModel, PomoRecreate};
+use nrr_heuristics::{Savings, SweepSgParams, SweepSubGraphs};
+use nrr_neural::{BackendKind, PomoModel, PomoParams, PomoRecreate};
 use rand::SeedableRng;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -50,9 +50,11 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let mut rng = SolverRng::seed_from_u64(1);
     let init = Savings::default().initial(&problem, &mut rng)?;
     let state = WorkingSolution::from_solution(problem.instance(), &init);
-    let graphs = SweepSubGraphs::default()
-        .with_target(target)
-        .build(&problem, &state, &mut rng);
+    let graphs = SweepSubGraphs::new(SweepSgParams {
+        target,
+        ..SweepSgParams::default()
+    })?
+    .build(&problem, &state, &mut rng);
     let mut batch: Vec<SubProblem> = graphs
         .iter()
         .take(sgs)
@@ -60,10 +62,12 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         .collect();
     if batch.len() < sgs {
         // Not enough disjoint SGs: add overlapping ones from sweeps with other start angles.
-        let more = SweepSubGraphs::default()
-            .with_target(target)
-            .with_disjoint(false)
-            .build(&problem, &state, &mut rng);
+        let more = SweepSubGraphs::new(SweepSgParams {
+            target,
+            disjoint: false,
+            ..SweepSgParams::default()
+        })?
+        .build(&problem, &state, &mut rng);
         let have: Vec<u64> = graphs.iter().map(|g| g.key()).collect();
         batch.extend(
             more.iter()
@@ -78,16 +82,15 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let backend = backend.resolve(ort_lib.as_deref())?;
     let model = PomoModel::load(&model_path, &backend)?;
     let load_s = t.elapsed().as_secs_f64();
-    let mut recreate = PomoRecreate::new(model)
-        .with_starts(starts)
-        .with_augmentation(aug)
-        .with_polish(polish);
-    if let Some(n) = sampling {
-        recreate = recreate.sampling(n);
-    }
-    if let Some(n) = batch_rollouts {
-        recreate = recreate.with_batch_rollouts(n);
-    }
+    let params = PomoParams {
+        starts: Some(starts),
+        augment: aug,
+        polish,
+        samples: sampling,
+        batch_rollouts: batch_rollouts.unwrap_or(PomoRecreate::DEFAULT_BATCH_ROLLOUTS),
+        ..PomoParams::default()
+    };
+    let mut recreate = PomoRecreate::new(model, params)?;
     println!(
         "{}: {} SGs, sizes {:?}; backend {}, model loaded in {load_s:.2} s",
         problem.instance().name(),

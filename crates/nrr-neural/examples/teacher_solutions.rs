@@ -27,7 +27,7 @@ use nrr_core::{
 };
 use nrr_data::{Distribution, GeneratorConfig, generate};
 use nrr_heuristics::Savings;
-use nrr_heuristics::recreate::{IterationBudget, SisrRecreate};
+use nrr_heuristics::recreate::{IterationBudget, SisrParams, SisrRecreate};
 use rand::{Rng, SeedableRng};
 use std::io::Write as _;
 use std::path::PathBuf;
@@ -60,8 +60,10 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     }
     let mixed = GeneratorConfig::new(Distribution::Mixed, n, seed);
     let uniform = GeneratorConfig::new(Distribution::Uniform, n, seed);
-    let mut recreate =
-        SisrRecreate::new().with_iterations(IterationBudget::PerCustomer(iterations));
+    let mut recreate = SisrRecreate::new(SisrParams {
+        iterations: IterationBudget::PerCustomer(iterations),
+        ..SisrParams::default()
+    })?;
     let mut rng = SolverRng::seed_from_u64(seed);
     let mut text = String::new();
     let (mut savings_total, mut teacher_total) = (0.0, 0.0);

@@ -179,12 +179,6 @@ pub(crate) fn environment(backend: &Backend) -> Result<Environment> {
     Ok(env)
 }
 
-/// The backend installed in this process, if any.
-pub fn active_backend() -> Option<Backend> {
-    let active = ACTIVE.lock().unwrap_or_else(|e| e.into_inner());
-    active.as_ref().map(|a| a.backend.clone())
-}
-
 fn canonical_library(library: &Path) -> Result<PathBuf> {
     std::fs::canonicalize(library).map_err(|e| NeuralError::Library {
         path: library.to_path_buf(),

@@ -17,10 +17,11 @@
 //! Runtime loaded from the PyPI wheel's `libonnxruntime.so.1.31.1` (faster, ~3–4× here).
 //!
 //! ```no_run
-//! use nrr_neural::{Backend, PomoModel, PomoRecreate};
+//! use nrr_neural::{Backend, PomoModel, PomoParams, PomoRecreate};
 //! let model = PomoModel::load("models/pomo-n50", &Backend::Tract)?;
-//! let recreate = PomoRecreate::new(model).with_starts(100).with_augmentation(false);
-//! # Ok::<(), nrr_neural::NeuralError>(())
+//! let params = PomoParams { starts: Some(100), ..PomoParams::default() };
+//! let recreate = PomoRecreate::new(model, params)?;
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 #![deny(missing_docs)]
 
@@ -31,11 +32,11 @@ pub mod nsf;
 mod recreate;
 mod rollout;
 
-pub use backend::{Backend, BackendKind, ORT_DYLIB_ENV, active_backend};
+pub use backend::{Backend, BackendKind, ORT_DYLIB_ENV};
 pub use error::{NeuralError, Result};
 pub use model::{
     DECODER_INPUTS, DECODER_OUTPUTS, ENCODER_INPUTS, ENCODER_OUTPUTS, ModelInfo, PomoModel,
 };
-pub use nsf::{NsfModel, NsfScorer, ScorerKind};
-pub use recreate::{PomoRecreate, augment8, to_frame, tour_to_solution};
+pub use nsf::{NsfModel, NsfParams, NsfScorer};
+pub use recreate::{PomoParams, PomoRecreate, augment8, to_frame, tour_to_solution};
 pub use rollout::{Decoding, FrameInstance, RolloutStats, RolloutTour};

@@ -3,9 +3,11 @@
 use crate::error::{NeuralError, Result};
 use crate::model::PomoModel;
 use crate::rollout::{Decoding, FrameInstance, Job, RolloutStats, RolloutTour, run_jobs};
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{DEPOT, Instance, NodeId, Recreate, Solution, SolverRng, StrategyError, SubProblem};
 use nrr_heuristics::recreate::LocalSearchPolish;
 use rand::seq::index;
+use serde::{Deserialize, Serialize};
 use std::time::{Duration, Instant};
 
 /// Maps an instance into the model's frame: the bounding box of depot and customers is moved
@@ -97,7 +99,7 @@ fn tour_cost(instance: &Instance, tour: &[NodeId]) -> f64 {
 /// symmetric copies ([`augment8`]), run the rollouts (greedy from each start customer, or
 /// sampled), evaluate every rollout with the sub-instance's own metric (e.g. CVRPLIB's rounded
 /// distances, not the normalised frame) and keep the cheapest. With
-/// [`PomoRecreate::with_polish`]`(k)` the `k` cheapest rollouts are first improved by a
+/// [`PomoParams::polish`]` = k` the `k` cheapest rollouts are first improved by a
 /// local search ([`LocalSearchPolish`]) and the cheapest result is kept (off by default: the
 /// paper's recreate is the model alone).
 ///
@@ -110,89 +112,102 @@ fn tour_cost(instance: &Instance, tour: &[NodeId]) -> f64 {
 /// rollout that failed the feasibility check, so every returned solution is feasible.
 ///
 /// All sub-problems of one call are decoded together: jobs are sorted by size and packed into
-/// decoder batches of at most [`PomoRecreate::with_batch_rollouts`] rollouts, padding the
+/// decoder batches of at most [`PomoParams::batch_rollouts`] rollouts, padding the
 /// node and rollout axes (padding is masked, so it does not change the result).
 ///
 /// Deterministic for a given rng state (greedy decoding draws nothing from the rng unless
-/// [`PomoRecreate::with_starts`] asks for fewer starts than customers).
+/// [`PomoParams::starts`] asks for fewer starts than customers).
 #[derive(Debug)]
 pub struct PomoRecreate {
     model: PomoModel,
-    decoding: Decoding,
-    samples: usize,
-    starts: Option<usize>,
-    augment: bool,
-    polish: usize,
-    batch_rollouts: usize,
+    params: PomoParams,
     stats: RolloutStats,
     polish_time: Duration,
+}
+
+/// Parameters of [`PomoRecreate`].
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct PomoParams {
+    /// The model, not empty: a shipped model's name (e.g. `pomo-n100`, the default) or the path
+    /// prefix of `<prefix>.json` and its two ONNX graphs, as the caller's model finder resolves
+    /// it (`nrr_config::Resources`; [`PomoRecreate::new`] takes the loaded model).
+    pub model: String,
+    /// Start customers per sub-problem, at least 1, drawn from the rng without replacement;
+    /// all when absent (default), and a count at least the number of customers means all.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub starts: Option<usize>,
+    /// Sampled decoding with this many rollouts per sub-problem (and per augmented copy), at
+    /// least 1, their start customers cycling through the starts; greedy decoding, one rollout
+    /// per start customer, when absent (default).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub samples: Option<usize>,
+    /// Also decode the 8 symmetric copies of every sub-problem (×8 the work; default off).
+    pub augment: bool,
+    /// Improve the `k` cheapest distinct rollouts of every sub-problem with a local search
+    /// (relocate, swap, 2-opt, 2-opt*; [`LocalSearchPolish`]) before choosing; 0 (the default)
+    /// keeps the model's tours as they are.
+    pub polish: usize,
+    /// Most rollouts per decoder call, at least 1 (memory, not results; default
+    /// [`PomoRecreate::DEFAULT_BATCH_ROLLOUTS`]); a single sub-problem copy always fits.
+    pub batch_rollouts: usize,
+}
+
+impl Default for PomoParams {
+    fn default() -> Self {
+        Self {
+            model: "pomo-n100".into(),
+            starts: None,
+            samples: None,
+            augment: false,
+            polish: 0,
+            batch_rollouts: PomoRecreate::DEFAULT_BATCH_ROLLOUTS,
+        }
+    }
+}
+
+impl Params for PomoParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        if self.model.is_empty() {
+            return Err(c.fail("model", "must name a model"));
+        }
+        if let Some(k) = self.starts {
+            c.at_least("starts", k as u64, 1)?;
+        }
+        if let Some(n) = self.samples {
+            c.at_least("samples", n as u64, 1)?;
+        }
+        c.at_least("batch_rollouts", self.batch_rollouts as u64, 1)
+    }
 }
 
 impl PomoRecreate {
     /// Default size of one decoder batch, in rollouts.
     pub const DEFAULT_BATCH_ROLLOUTS: usize = 1600;
 
-    /// Greedy multi-start from every customer, no augmentation.
-    pub fn new(model: PomoModel) -> Self {
-        Self {
+    /// The recreate of `model` with `params` (their `model` names it; it is not read here), or
+    /// the first value out of range.
+    pub fn new(model: PomoModel, params: PomoParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self {
             model,
-            decoding: Decoding::Greedy,
-            samples: 0,
-            starts: None,
-            augment: false,
-            polish: 0,
-            batch_rollouts: Self::DEFAULT_BATCH_ROLLOUTS,
+            params,
             stats: RolloutStats::default(),
             polish_time: Duration::ZERO,
+        })
+    }
+
+    /// Its parameters.
+    pub fn params(&self) -> &PomoParams {
+        &self.params
+    }
+
+    /// The decoding its parameters ask for.
+    fn decoding(&self) -> Decoding {
+        match self.params.samples {
+            Some(_) => Decoding::Sampling,
+            None => Decoding::Greedy,
         }
-    }
-
-    /// Greedy decoding: one rollout per start customer (the default).
-    pub fn greedy(mut self) -> Self {
-        self.decoding = Decoding::Greedy;
-        self
-    }
-
-    /// Sampled decoding: `n` rollouts per sub-problem (and per augmented copy), their start
-    /// customers cycling through the starts.
-    ///
-    /// `n = 0` is raised to 1.
-    pub fn sampling(mut self, n: usize) -> Self {
-        self.decoding = Decoding::Sampling;
-        self.samples = n.max(1);
-        self
-    }
-
-    /// Uses `k` start customers per sub-problem (drawn from the rng without replacement) instead
-    /// of all of them; `k` at least the number of customers means all.
-    ///
-    /// `k = 0` is raised to 1.
-    pub fn with_starts(mut self, k: usize) -> Self {
-        self.starts = Some(k.max(1));
-        self
-    }
-
-    /// Also decodes the 8 symmetric copies of every sub-problem (×8 the work).
-    pub fn with_augmentation(mut self, on: bool) -> Self {
-        self.augment = on;
-        self
-    }
-
-    /// Improves the `k` cheapest distinct rollouts of every sub-problem with a local search
-    /// (relocate, swap, 2-opt, 2-opt*; [`LocalSearchPolish`]) before choosing; 0 (the
-    /// default) keeps the model's tours as they are.
-    pub fn with_polish(mut self, k: usize) -> Self {
-        self.polish = k;
-        self
-    }
-
-    /// Maximum rollouts per decoder call (bounds memory; default
-    /// [`PomoRecreate::DEFAULT_BATCH_ROLLOUTS`]); a single sub-problem copy always fits.
-    ///
-    /// `n = 0` is raised to 1.
-    pub fn with_batch_rollouts(mut self, n: usize) -> Self {
-        self.batch_rollouts = n.max(1);
-        self
     }
 
     /// The model.
@@ -205,14 +220,14 @@ impl PomoRecreate {
         &self.stats
     }
 
-    /// Time spent in the local search of [`PomoRecreate::with_polish`] so far.
+    /// Time spent in the local search of [`PomoParams::polish`] so far.
     pub fn polish_time(&self) -> Duration {
         self.polish_time
     }
 
     /// The start customers (sub-instance ids) of one sub-problem's rollouts.
     fn rollout_starts(&self, n: usize, rng: &mut SolverRng) -> Vec<u32> {
-        let k = self.starts.map_or(n, |k| k.min(n));
+        let k = self.params.starts.map_or(n, |k| k.min(n));
         let starts: Vec<u32> = if k == n {
             (1..=n as u32).collect()
         } else {
@@ -223,14 +238,16 @@ impl PomoRecreate {
             s.sort_unstable();
             s
         };
-        match self.decoding {
+        match self.decoding() {
             Decoding::Greedy => starts,
-            Decoding::Sampling => (0..self.samples).map(|r| starts[r % k]).collect(),
+            Decoding::Sampling => (0..self.params.samples.unwrap_or(1))
+                .map(|r| starts[r % k])
+                .collect(),
         }
     }
 
     /// The cheapest rollout of each sub-problem (after the local search, with
-    /// [`PomoRecreate::with_polish`]) with its cost under the sub-instance's metric, without
+    /// [`PomoParams::polish`]) with its cost under the sub-instance's metric, without
     /// the fallback to the current tours: `None` for sub-problems of fewer than two
     /// customers (nothing to decide) and for those not finished before `deadline`. Every
     /// returned solution has passed [`Solution::validate`].
@@ -247,7 +264,7 @@ impl PomoRecreate {
                 continue;
             }
             let frame = to_frame(sub.instance())?;
-            let copies = if self.augment {
+            let copies = if self.params.augment {
                 augment8(&frame)
             } else {
                 vec![frame]
@@ -266,17 +283,18 @@ impl PomoRecreate {
                 owner.push(*i);
             }
         }
+        let decoding = self.decoding();
         let tours = run_jobs(
             &mut self.model,
             &jobs,
-            self.decoding,
-            self.batch_rollouts,
+            decoding,
+            self.params.batch_rollouts,
             deadline,
             rng,
             &mut self.stats,
         )?;
 
-        let keep = self.polish.max(1);
+        let keep = self.params.polish.max(1);
         let mut ranked: Vec<Vec<(f64, &RolloutTour)>> = vec![Vec::new(); batch.len()];
         for (&i, job_tours) in owner.iter().zip(&tours) {
             let Some(job_tours) = job_tours else { continue };
@@ -293,7 +311,7 @@ impl PomoRecreate {
                 cheapest_distinct(ranked, keep);
                 let inst = sub.instance();
                 let polisher =
-                    (self.polish > 0 && !ranked.is_empty()).then(|| LocalSearchPolish::new(inst));
+                    (self.params.polish > 0 && !ranked.is_empty()).then(|| LocalSearchPolish::new(inst));
                 let mut best: Option<(Solution, f64)> = None;
                 for &(cost, tour) in ranked.iter() {
                     let sol = tour_to_solution(tour);
@@ -312,7 +330,7 @@ impl PomoRecreate {
                 best
             })
             .collect();
-        if self.polish > 0 {
+        if self.params.polish > 0 {
             self.polish_time += t0.elapsed();
         }
         Ok(out)

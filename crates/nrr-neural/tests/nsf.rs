@@ -4,8 +4,8 @@
 mod common;
 
 use nrr_core::{Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
-use nrr_heuristics::{Savings, SweepSubGraphs};
-use nrr_neural::{Backend, NeuralError, NsfModel, NsfScorer};
+use nrr_heuristics::{Savings, SweepSgParams, SweepSubGraphs};
+use nrr_neural::{Backend, NeuralError, NsfModel, NsfParams, NsfScorer};
 use rand::SeedableRng;
 use std::path::Path;
 
@@ -24,8 +24,12 @@ fn sgs_of(problem: &Problem, seed: u64) -> (WorkingSolution, Vec<SubGraph>) {
     let mut rng = SolverRng::seed_from_u64(seed);
     let sol = Savings::default().initial(problem, &mut rng).unwrap();
     let state = WorkingSolution::from_solution(problem.instance(), &sol);
-    let sgs = SweepSubGraphs::default()
-        .with_target(20)
+    let params = SweepSgParams {
+        target: 20,
+        ..SweepSgParams::default()
+    };
+    let sgs = SweepSubGraphs::new(params)
+        .unwrap()
         .build(problem, &state, &mut rng);
     (state, sgs)
 }
@@ -36,8 +40,10 @@ fn cached_embeddings_give_the_same_scores_and_run_the_encoder_once() {
     let (state, sgs) = sgs_of(&problem, 1);
     assert!(sgs.len() > 1);
     let load = || NsfModel::load(common::nsf_prefix(), &Backend::Tract).unwrap();
-    let mut cached = NsfScorer::new(load());
-    let mut uncached = NsfScorer::new(load()).with_cache(false);
+    let mut cached = NsfScorer::new(load(), NsfParams::default()).unwrap();
+    let mut uncached = NsfScorer::new(load(), NsfParams::default())
+        .unwrap()
+        .with_cache(false);
     let mut rng = SolverRng::seed_from_u64(0);
     for iteration in 0..4 {
         let ctx = ScoreContext::new(iteration, iteration as f64 / 4.0);
@@ -78,7 +84,8 @@ fn an_instance_without_coordinates_falls_back_to_the_potential_scorer() {
         SubGraph::new(&state, vec![0]),
         SubGraph::new(&state, vec![1]),
     ];
-    let mut scorer = NsfScorer::new(NsfModel::load(common::nsf_prefix(), &Backend::Tract).unwrap());
+    let model = NsfModel::load(common::nsf_prefix(), &Backend::Tract).unwrap();
+    let mut scorer = NsfScorer::new(model, NsfParams::default()).unwrap();
     let mut rng = SolverRng::seed_from_u64(0);
     let ctx = ScoreContext::new(0, 0.0);
     let s = scorer.score(&problem, &state, &sgs, ctx, &mut rng);

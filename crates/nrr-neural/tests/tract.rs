@@ -8,7 +8,14 @@ use nrr_core::{
     Instance, Metric, Problem, Recreate, Solution, SolverRng, SubGraph, SubProblem, TourId,
     WorkingSolution,
 };
-use nrr_neural::{Backend, NeuralError, PomoModel, PomoRecreate};
+use nrr_neural::{Backend, NeuralError, PomoModel, PomoParams, PomoRecreate};
+
+/// The POMO recreate of `model` with the default parameters changed by `change`.
+fn pomo(model: PomoModel, change: impl FnOnce(&mut PomoParams)) -> PomoRecreate {
+    let mut params = PomoParams::default();
+    change(&mut params);
+    PomoRecreate::new(model, params).unwrap()
+}
 use proptest::prelude::*;
 use rand::{Rng, SeedableRng};
 use std::path::Path;
@@ -75,11 +82,11 @@ proptest! {
     ) {
         let model = PomoModel::load(common::model_prefix(), &Backend::Tract).unwrap();
         let mut recreate = match option {
-            0 => PomoRecreate::new(model),
-            1 => PomoRecreate::new(model).with_starts(5).with_augmentation(true),
-            2 => PomoRecreate::new(model).sampling(16).with_starts(4),
-            3 => PomoRecreate::new(model).with_starts(6).with_polish(3),
-            _ => PomoRecreate::new(model).with_batch_rollouts(1),
+            0 => pomo(model, |_| {}),
+            1 => pomo(model, |p| { p.starts = Some(5); p.augment = true }),
+            2 => pomo(model, |p| { p.samples = Some(16); p.starts = Some(4) }),
+            3 => pomo(model, |p| { p.starts = Some(6); p.polish = 3 }),
+            _ => pomo(model, |p| p.batch_rollouts = 1),
         };
         let batch: Vec<SubProblem> = sizes
             .iter()
@@ -101,9 +108,10 @@ proptest! {
 #[test]
 fn poor_tours_are_improved_and_results_are_deterministic() {
     let model = PomoModel::load(common::model_prefix(), &Backend::Tract).unwrap();
-    let mut recreate = PomoRecreate::new(model)
-        .sampling(32)
-        .with_augmentation(true);
+    let mut recreate = pomo(model, |p| {
+        p.samples = Some(32);
+        p.augment = true;
+    });
     let batch: Vec<SubProblem> = [(1, 40), (2, 55)]
         .iter()
         .map(|&(s, n)| {
@@ -134,7 +142,10 @@ fn polishing_never_loses_to_the_plain_rollouts() {
         .collect();
     let best = |polish: usize| {
         let model = PomoModel::load(common::model_prefix(), &Backend::Tract).unwrap();
-        let mut recreate = PomoRecreate::new(model).with_starts(8).with_polish(polish);
+        let mut recreate = pomo(model, |p| {
+            p.starts = Some(8);
+            p.polish = polish;
+        });
         let mut rng = SolverRng::seed_from_u64(3);
         recreate
             .best_rollouts(&batch, None, &mut rng)
@@ -178,7 +189,7 @@ fn a_current_optimum_is_kept() {
     let current = Solution::new(vec![vec![2], vec![1]]);
     let sub = whole_subproblem(inst, &current);
     let model = PomoModel::load(common::model_prefix(), &Backend::Tract).unwrap();
-    let out = recreate_batch(&mut PomoRecreate::new(model), std::slice::from_ref(&sub), 1);
+    let out = recreate_batch(&mut pomo(model, |_| {}), std::slice::from_ref(&sub), 1);
     assert_eq!(&out[0], sub.current());
 }
 

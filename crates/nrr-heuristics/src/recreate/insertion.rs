@@ -3,12 +3,15 @@
 use super::matrix::DistanceMatrix;
 use super::plan::{Blinker, Plan};
 use super::solve_batch;
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{Instance, Recreate, Solution, SolverRng, StrategyError, SubProblem};
 use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// In which order [`BestInsertion`] inserts the customers.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
 pub enum InsertionOrder {
     /// A uniformly random permutation (the reference RR baseline).
     #[default]
@@ -27,38 +30,48 @@ pub enum InsertionOrder {
 ///
 /// ```
 /// use nrr_core::Recreate;
-/// use nrr_heuristics::recreate::{BestInsertion, InsertionOrder};
+/// use nrr_heuristics::recreate::{BestInsertion, BestInsertionParams, InsertionOrder};
 ///
-/// let recreate = BestInsertion::new().with_order(InsertionOrder::FarthestFirst);
+/// let recreate = BestInsertion::new(BestInsertionParams {
+///     order: InsertionOrder::FarthestFirst,
+/// });
 /// assert_eq!(recreate.name(), "best_insertion");
 /// ```
 #[derive(Debug, Clone, Default)]
 pub struct BestInsertion {
-    order: InsertionOrder,
+    params: BestInsertionParams,
+}
+
+/// Parameters of [`BestInsertion`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct BestInsertionParams {
+    /// The order customers are inserted in (default [`InsertionOrder::Random`]).
+    pub order: InsertionOrder,
+}
+
+impl Params for BestInsertionParams {
+    fn check(&self, _: &mut Check) -> Result<(), ParamError> {
+        Ok(())
+    }
 }
 
 impl BestInsertion {
-    /// Best insertion in random order.
-    pub fn new() -> Self {
-        Self::default()
+    /// Best insertion with `params` (every value is in range).
+    pub fn new(params: BestInsertionParams) -> Self {
+        Self { params }
     }
 
-    /// Sets the insertion order (default [`InsertionOrder::Random`]).
-    pub fn with_order(mut self, order: InsertionOrder) -> Self {
-        self.order = order;
-        self
-    }
-
-    /// The insertion order in use.
-    pub fn order(&self) -> InsertionOrder {
-        self.order
+    /// Its parameters.
+    pub fn params(&self) -> &BestInsertionParams {
+        &self.params
     }
 
     /// Builds a solution of `instance` by best insertion.
     pub fn solve(&self, instance: &Instance, rng: &mut SolverRng) -> Solution {
         let m = DistanceMatrix::new(instance);
         let mut customers: Vec<u32> = (1..=m.num_customers() as u32).collect();
-        match self.order {
+        match self.params.order {
             InsertionOrder::Random => customers.shuffle(rng),
             InsertionOrder::FarthestFirst => {
                 customers.sort_by(|&a, &b| m.get(0, b).total_cmp(&m.get(0, a)).then(a.cmp(&b)))

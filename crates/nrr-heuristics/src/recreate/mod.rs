@@ -20,10 +20,10 @@ mod polish;
 mod savings;
 mod subsolver;
 
-pub use insertion::{BestInsertion, InsertionOrder};
+pub use insertion::{BestInsertion, BestInsertionParams, InsertionOrder};
 pub use matrix::DistanceMatrix;
 pub use polish::LocalSearchPolish;
-pub use subsolver::{IterationBudget, SisrRecreate};
+pub use subsolver::{IterationBudget, SisrParams, SisrRecreate};
 
 pub(crate) use local_search::LocalSearch;
 pub(crate) use matrix::{Distances, InstanceDistances};

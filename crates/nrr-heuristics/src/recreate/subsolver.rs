@@ -6,13 +6,17 @@ use super::matrix::DistanceMatrix;
 use super::plan::{Blinker, Plan, UNROUTED};
 use super::savings::savings_routes;
 use super::solve_batch;
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{Instance, Recreate, Solution, SolverRng, StrategyError, SubProblem};
+use serde::{Deserialize, Serialize};
 use rand::Rng;
 use rand::seq::SliceRandom;
-use std::time::{Duration, Instant};
+use std::time::Instant;
 
-/// How many SISR iterations [`SisrRecreate`] runs per sub-problem.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// How many SISR iterations [`SisrRecreate`] runs per sub-problem: in TOML
+/// `{ fixed = 1000 }` or `{ per_customer = 50.0 }`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case", deny_unknown_fields)]
 pub enum IterationBudget {
     /// The same number for every sub-problem.
     Fixed(u64),
@@ -56,34 +60,95 @@ const WARM_UP_FLOOR: f64 = 1.0 / 16.0;
 ///
 /// ```
 /// use nrr_core::Recreate;
-/// use nrr_heuristics::recreate::{IterationBudget, SisrRecreate};
+/// use nrr_heuristics::recreate::{IterationBudget, SisrParams, SisrRecreate};
 ///
-/// let recreate = SisrRecreate::new()
-///     .with_iterations(IterationBudget::Fixed(2000))
-///     .with_blink_rate(0.01);
+/// let recreate = SisrRecreate::new(SisrParams {
+///     iterations: IterationBudget::Fixed(2000),
+///     blink_rate: 0.02,
+///     ..SisrParams::default()
+/// })?;
 /// assert_eq!(recreate.name(), "sisr");
+/// let e = SisrRecreate::new(SisrParams { blink_rate: 1.5, ..SisrParams::default() });
+/// assert_eq!(e.unwrap_err().key, "blink_rate");
+/// # Ok::<(), nrr_core::params::ParamError>(())
 /// ```
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, Default)]
 pub struct SisrRecreate {
-    iterations: IterationBudget,
-    avg_removed: f64,
-    max_string_len: f64,
-    string_share: f64,
-    split_rate: f64,
-    split_depth: f64,
-    blink_rate: f64,
-    start_temperature: f64,
-    end_temperature: f64,
-    run_cooling: f64,
-    warm_up: f64,
-    deepen_after: Option<Duration>,
-    deepen_power: f64,
-    savings_start: bool,
-    local_search: bool,
-    neighbours: usize,
+    params: SisrParams,
 }
 
-impl Default for SisrRecreate {
+/// Parameters of [`SisrRecreate`], each with its default and range; the ranges are checked by
+/// [`SisrRecreate::new`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct SisrParams {
+    /// SISR iterations per sub-problem (default `{ per_customer = 20.0 }`; a share per
+    /// customer > 0; a fixed count of 0 leaves only the local search of the starts).
+    pub iterations: IterationBudget,
+    /// Mean customers removed per SISR iteration, `c̄`, at least 1 (default 10).
+    pub avg_removed: f64,
+    /// Longest string removed from one tour, `L_max`, at least 1 (default 10).
+    pub max_string_len: f64,
+    /// Ruins that grow with the tours, >= 0 (default 0: off): where `L_max` is below this
+    /// share of the sub-problem's mean tour length, `L_max` and `c̄` are both scaled up to it.
+    /// With 0.25, tours of up to 40 customers (every X instance) keep the defaults; Leuven2's
+    /// 87 get strings of up to ~22 customers and ~22 removed on average.
+    pub string_share: f64,
+    /// Probability of the split-string removal instead of the plain string, in [0, 1]
+    /// (default 0.5).
+    pub split_rate: f64,
+    /// Split depth `β`, in [0, 1] (default 0.01): a split string keeps `m` customers in its
+    /// middle, `m` starting at 1 and growing by one with probability `1 − β` each time, up to
+    /// `|t| − l`.
+    pub split_depth: f64,
+    /// Probability of skipping each insertion position, in [0, 0.999] (default 0.01).
+    pub blink_rate: f64,
+    /// Annealing temperature at the first iteration, as a multiple of the start solution's
+    /// mean edge length, >= 0 (default 1.0, tuned on 100-customer SGs; 0: a pure descent).
+    pub start_temperature: f64,
+    /// Annealing temperature at the last iteration, the same way, >= 0 (default 0.03; 0 cools
+    /// to a thousandth of the start).
+    pub end_temperature: f64,
+    /// Cooling over the whole run, in [0, 1] (default 1: every sub-solve anneals from the same
+    /// temperatures): both temperatures of a sub-problem cut at progress `p` of the run's
+    /// budget ([`SubProblem::progress`]) are multiplied by `run_cooling^p`, so that the
+    /// sub-solves of a late iteration search closer to their warm start (0 makes every
+    /// sub-solve after the start a descent).
+    pub run_cooling: f64,
+    /// Short sub-solves at the start of the run, in [0, 1] (default 0: off): a sub-problem cut
+    /// at progress `p` below it ([`SubProblem::progress`]) gets `p / warm_up` of the iteration
+    /// budget, at least 1/16 of it. On instances where an engine iteration of full sub-solves
+    /// takes seconds (16 SGs of ~2,000 customers), the first improvements come that much
+    /// sooner.
+    pub warm_up: f64,
+    /// Deeper sub-solves in long runs, in seconds per thousand customers, in [0, 1e9] (default
+    /// 0: off). A run with a time budget of `T` on an instance of `N` customers has
+    /// `t = T / (N / 1000)` per thousand customers ([`SubProblem::time_budget`],
+    /// [`SubProblem::instance_customers`]); where `t` is above `deepen_after`, every
+    /// sub-problem gets `(t / deepen_after)^deepen_power` times the iteration budget, so a ten
+    /// times longer run anneals each SG ten times more slowly (power 1) instead of repeating
+    /// the same short anneal ten times as often. Runs whose budget is not time (no time limit,
+    /// or an iteration limit beside it), and those with at most `deepen_after` per thousand
+    /// customers, are unchanged.
+    pub deepen_after: f64,
+    /// The exponent of that growth, in [0, 4] (default 1: the iteration budget grows with the
+    /// time budget; beyond 4 the budget of a long run overflows any useful size).
+    pub deepen_power: f64,
+    /// Also start from a savings solution of the sub-instance, keeping the better start
+    /// (default off: the warm start is usually the better one).
+    pub savings_start: bool,
+    /// Runs the local search on the starts and on the final solution (default on).
+    pub local_search: bool,
+    /// Nearest neighbours per customer scanned by the local search, at least 1 (default 20).
+    pub neighbours: usize,
+}
+
+/// Largest `deepen_after` accepted, in seconds (about 31 years: any real budget).
+const MAX_DEEPEN_AFTER_S: f64 = 1e9;
+/// Largest `deepen_power` accepted.
+const MAX_DEEPEN_POWER: f64 = 4.0;
+
+impl Default for SisrParams {
     fn default() -> Self {
         Self {
             iterations: IterationBudget::PerCustomer(20.0),
@@ -97,7 +162,7 @@ impl Default for SisrRecreate {
             end_temperature: 0.03,
             run_cooling: 1.0,
             warm_up: 0.0,
-            deepen_after: None,
+            deepen_after: 0.0,
             deepen_power: 1.0,
             savings_start: false,
             local_search: true,
@@ -106,172 +171,68 @@ impl Default for SisrRecreate {
     }
 }
 
+impl Params for SisrParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        match self.iterations {
+            IterationBudget::Fixed(_) => {}
+            IterationBudget::PerCustomer(x) => c.positive("iterations.per_customer", x)?,
+        }
+        c.range("avg_removed", self.avg_removed, 1.0, f64::MAX)?;
+        c.range("max_string_len", self.max_string_len, 1.0, f64::MAX)?;
+        c.non_negative("string_share", self.string_share)?;
+        c.range("split_rate", self.split_rate, 0.0, 1.0)?;
+        c.range("split_depth", self.split_depth, 0.0, 1.0)?;
+        c.range("blink_rate", self.blink_rate, 0.0, 0.999)?;
+        c.non_negative("start_temperature", self.start_temperature)?;
+        c.non_negative("end_temperature", self.end_temperature)?;
+        c.range("run_cooling", self.run_cooling, 0.0, 1.0)?;
+        c.range("warm_up", self.warm_up, 0.0, 1.0)?;
+        c.range("deepen_after", self.deepen_after, 0.0, MAX_DEEPEN_AFTER_S)?;
+        c.range("deepen_power", self.deepen_power, 0.0, MAX_DEEPEN_POWER)?;
+        c.at_least("neighbours", self.neighbours as u64, 1)
+    }
+}
+
 impl SisrRecreate {
-    /// The sub-solver with its default parameters (see the `with_*` methods).
-    pub fn new() -> Self {
-        Self::default()
+    /// The sub-solver with `params`, or the first value out of range.
+    pub fn new(params: SisrParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self { params })
     }
 
-    /// SISR iterations per sub-problem (default `PerCustomer(20.0)`).
-    pub fn with_iterations(mut self, budget: IterationBudget) -> Self {
-        self.iterations = budget;
-        self
-    }
-
-    /// Average number of customers removed per iteration, `c̄` (default 10).
-    ///
-    /// Values below 1 (and NaN) count as 1.
-    pub fn with_avg_removed(mut self, customers: f64) -> Self {
-        self.avg_removed = customers.max(1.0);
-        self
-    }
-
-    /// Longest string removed from one tour, `L_max` (default 10).
-    ///
-    /// Values below 1 (and NaN) count as 1.
-    pub fn with_max_string_len(mut self, customers: f64) -> Self {
-        self.max_string_len = customers.max(1.0);
-        self
-    }
-
-    /// Ruins that grow with the tours (default 0: off): where `L_max` is below this share of
-    /// the sub-problem's mean tour length, `L_max` and `c̄` are both scaled up to it. With
-    /// 0.25, tours of up to 40 customers (every X instance) keep the defaults; Leuven2's 87
-    /// get strings of up to ~22 customers and ~22 removed on average.
-    ///
-    /// Negative values (and NaN) count as 0.
-    pub fn with_string_share(mut self, share: f64) -> Self {
-        self.string_share = share.max(0.0);
-        self
-    }
-
-    /// Probability of the split-string removal instead of the plain string (default 0.5).
-    ///
-    /// Clamped into [0, 1] (NaN counts as 0).
-    pub fn with_split_rate(mut self, rate: f64) -> Self {
-        self.split_rate = crate::clamp_nan_low(rate, 0.0, 1.0);
-        self
-    }
-
-    /// Split depth `β` (default 0.01): a split string keeps `m` customers in its middle, `m`
-    /// starting at 1 and growing by one with probability `1 − β` each time, up to `|t| − l`.
-    ///
-    /// Clamped into [0, 1] (NaN counts as 0).
-    pub fn with_split_depth(mut self, beta: f64) -> Self {
-        self.split_depth = crate::clamp_nan_low(beta, 0.0, 1.0);
-        self
-    }
-
-    /// Probability of skipping each insertion position (default 0.01).
-    ///
-    /// Clamped into [0, 0.999] (NaN counts as 0).
-    pub fn with_blink_rate(mut self, rate: f64) -> Self {
-        self.blink_rate = crate::clamp_nan_low(rate, 0.0, 0.999);
-        self
-    }
-
-    /// Annealing temperatures at the first and last iteration, as multiples of the start
-    /// solution's mean edge length (defaults 1.0 and 0.03, tuned on 100-customer SGs). A start
-    /// of zero gives a pure descent; an end of zero cools to a thousandth of the start.
-    ///
-    /// Negative values (and NaN) count as 0.
-    pub fn with_temperatures(mut self, start: f64, end: f64) -> Self {
-        self.start_temperature = start.max(0.0);
-        self.end_temperature = end.max(0.0);
-        self
-    }
-
-    /// Cooling over the whole run: both temperatures of a sub-problem cut at progress `p` of the
-    /// run's budget ([`SubProblem::progress`]) are multiplied by `factor^p`, so that the
-    /// sub-solves of a late iteration search closer to their warm start (default 1: every
-    /// sub-solve anneals from the same temperatures).
-    ///
-    /// Clamped into [0, 1] (NaN counts as 0, which makes every sub-solve after the start a
-    /// descent).
-    pub fn with_run_cooling(mut self, factor: f64) -> Self {
-        self.run_cooling = crate::clamp_nan_low(factor, 0.0, 1.0);
-        self
-    }
-
-    /// Short sub-solves at the start of the run (default 0: off): a sub-problem cut at progress
-    /// `p` below `share` ([`SubProblem::progress`]) gets `p / share` of the iteration budget,
-    /// at least 1/16 of it. On instances where an engine iteration of full sub-solves takes
-    /// seconds (16 SGs of ~2,000 customers), the first improvements come that much sooner.
-    ///
-    /// Clamped into [0, 1] (NaN counts as 0).
-    pub fn with_warm_up(mut self, share: f64) -> Self {
-        self.warm_up = crate::clamp_nan_low(share, 0.0, 1.0);
-        self
+    /// Its parameters.
+    pub fn params(&self) -> &SisrParams {
+        &self.params
     }
 
     /// The share of the iteration budget of a sub-problem cut at `progress` (see
-    /// [`SisrRecreate::with_warm_up`]).
+    /// [`SisrParams::warm_up`]).
     fn budget_share(&self, progress: f64) -> f64 {
-        if progress < self.warm_up {
-            (progress / self.warm_up).max(WARM_UP_FLOOR)
+        let warm_up = self.params.warm_up;
+        if progress < warm_up {
+            (progress / warm_up).max(WARM_UP_FLOOR)
         } else {
             1.0
         }
     }
 
-    /// Deeper sub-solves in long runs (default off). A run with a time budget of `T` on an
-    /// instance of `N` customers has `t = T / (N / 1000)` per thousand customers
-    /// ([`SubProblem::time_budget`], [`SubProblem::instance_customers`]); where `t` is above
-    /// `after`, every sub-problem gets `(t / after)^power` times the iteration budget, so a ten
-    /// times longer run anneals each SG ten times more slowly (power 1) instead of repeating the
-    /// same short anneal ten times as often. Runs whose budget is not time (no time limit, or
-    /// an iteration limit beside it), and those with at most `after` per thousand customers,
-    /// are unchanged.
-    ///
-    /// A zero `after` turns it off; a negative `power` (or NaN) counts as 0.
-    pub fn with_deepening(mut self, after: Duration, power: f64) -> Self {
-        self.deepen_after = (!after.is_zero()).then_some(after);
-        self.deepen_power = power.max(0.0);
-        self
-    }
-
-    /// The factor on the iteration budget of `sub` (see [`SisrRecreate::with_deepening`]).
+    /// The factor on the iteration budget of `sub` (see [`SisrParams::deepen_after`]).
     fn depth_factor(&self, sub: &SubProblem) -> f64 {
-        let (Some(after), Some(budget)) = (self.deepen_after, sub.time_budget()) else {
+        let after = self.params.deepen_after;
+        let Some(budget) = sub.time_budget().filter(|_| after > 0.0) else {
             return 1.0;
         };
         let per_thousand = budget.as_secs_f64() * 1000.0 / sub.instance_customers().max(1) as f64;
-        if per_thousand > after.as_secs_f64() {
-            (per_thousand / after.as_secs_f64()).powf(self.deepen_power)
+        if per_thousand > after {
+            (per_thousand / after).powf(self.params.deepen_power)
         } else {
             1.0
         }
-    }
-
-    /// Also start from a savings solution of the sub-instance, keeping the better start
-    /// (default off: the warm start is usually the better one).
-    pub fn with_savings_start(mut self, on: bool) -> Self {
-        self.savings_start = on;
-        self
-    }
-
-    /// Runs the local search on the starts and on the final solution (default on).
-    pub fn with_local_search(mut self, on: bool) -> Self {
-        self.local_search = on;
-        self
-    }
-
-    /// Nearest neighbours per customer scanned by the local search (default 20).
-    ///
-    /// 0 is raised to 1.
-    pub fn with_neighbours(mut self, k: usize) -> Self {
-        self.neighbours = k.max(1);
-        self
-    }
-
-    /// The iteration budget in use.
-    pub fn iterations(&self) -> IterationBudget {
-        self.iterations
     }
 
     /// Solves `instance`, warm-started from `start` when it is a feasible solution of it, and
     /// returns a feasible solution no worse than `start`. Stops early at `deadline`. Runs at
-    /// the temperatures of progress 0 (see [`SisrRecreate::with_run_cooling`]).
+    /// the temperatures of progress 0 (see [`SisrParams::run_cooling`]).
     pub fn solve(
         &self,
         instance: &Instance,
@@ -302,12 +263,12 @@ impl SisrRecreate {
         }
         let m = DistanceMatrix::new(instance);
         let n = m.num_customers();
-        let nb = m.nearest_customers(RUIN_NEIGHBOURS.max(self.neighbours));
+        let nb = m.nearest_customers(RUIN_NEIGHBOURS.max(self.params.neighbours));
         let mut order: Vec<u32> = (1..=n as u32).collect();
         order.shuffle(rng);
-        let mut ls = LocalSearch::new(&m, &nb, self.neighbours);
+        let mut ls = LocalSearch::new(&m, &nb, self.params.neighbours);
         let mut polish = |plan: &mut Plan| {
-            if self.local_search {
+            if self.params.local_search {
                 ls.run(plan, &order);
             }
         };
@@ -317,7 +278,7 @@ impl SisrRecreate {
         if let Some(p) = &start_plan {
             starts.push(p.clone());
         }
-        if self.savings_start || start_plan.is_none() {
+        if self.params.savings_start || start_plan.is_none() {
             starts.push(Plan::from_routes(&m, &savings_routes(&m)));
         }
         for p in &mut starts {
@@ -328,15 +289,15 @@ impl SisrRecreate {
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .expect("at least one start");
 
-        let iterations = (self.iterations.for_customers(n) as f64 * budget_factor).ceil() as u64;
+        let iterations = (self.params.iterations.for_customers(n) as f64 * budget_factor).ceil() as u64;
         let mut best = cur.clone();
         if n >= 2 && iterations > 0 {
             let eps = 1e-9 * m.max_dist().max(1.0);
             let mean_edge = cur.cost / (n + cur.num_used_routes()) as f64;
             let scale = temperature_scale * mean_edge;
-            let mut temp = self.start_temperature * scale;
+            let mut temp = self.params.start_temperature * scale;
             // An end temperature of zero cools to a thousandth of the start.
-            let end = match self.end_temperature * scale {
+            let end = match self.params.end_temperature * scale {
                 e if e > 0.0 => e,
                 _ => temp * 1e-3,
             };
@@ -346,7 +307,7 @@ impl SisrRecreate {
                 1.0
             };
             let mut cand = cur.clone();
-            let mut removed = Vec::with_capacity(4 * self.avg_removed as usize + 8);
+            let mut removed = Vec::with_capacity(4 * self.params.avg_removed as usize + 8);
             for it in 0..iterations {
                 if it % CLOCK_EVERY == 0 && passed(deadline) {
                     break;
@@ -355,7 +316,7 @@ impl SisrRecreate {
                 removed.clear();
                 self.ruin(&m, &nb, &mut cand, &mut removed, rng);
                 self.sort_removed(&m, &mut removed, rng);
-                let mut blinker = Blinker::new(self.blink_rate, rng);
+                let mut blinker = Blinker::new(self.params.blink_rate, rng);
                 for &c in &removed {
                     cand.insert_cheapest(&m, c, &mut blinker, rng);
                 }
@@ -401,9 +362,9 @@ impl SisrRecreate {
         let n = m.num_customers();
         let used = plan.num_used_routes().max(1);
         let avg_card = n as f64 / used as f64;
-        let grow = (self.string_share * avg_card / self.max_string_len).max(1.0);
-        let ls_max = (grow * self.max_string_len).min(avg_card);
-        let ks_max = 4.0 * grow * self.avg_removed / (1.0 + ls_max) - 1.0;
+        let grow = (self.params.string_share * avg_card / self.params.max_string_len).max(1.0);
+        let ls_max = (grow * self.params.max_string_len).min(avg_card);
+        let ks_max = 4.0 * grow * self.params.avg_removed / (1.0 + ls_max) - 1.0;
         let ks = (rng.random::<f64>() * ks_max.max(0.0) + 1.0)
             .floor()
             .max(1.0) as usize;
@@ -423,9 +384,9 @@ impl SisrRecreate {
             let pos = route.iter().position(|&x| x == c).expect("c is on route r");
             let lt_max = (len as f64).min(ls_max);
             let lt = ((rng.random::<f64>() * lt_max + 1.0).floor() as usize).clamp(1, len);
-            if lt < len && rng.random::<f64>() < self.split_rate {
+            if lt < len && rng.random::<f64>() < self.params.split_rate {
                 let mut keep = 1;
-                while lt + keep < len && rng.random::<f64>() >= self.split_depth {
+                while lt + keep < len && rng.random::<f64>() >= self.params.split_depth {
                     keep += 1;
                 }
                 let window = lt + keep;
@@ -468,7 +429,7 @@ impl Recreate for SisrRecreate {
         let this = &*self;
         Ok(solve_batch(batch, rng, |sub, rng| {
             let progress = sub.progress();
-            let scale = this.run_cooling.powf(progress);
+            let scale = this.params.run_cooling.powf(progress);
             let budget_factor = this.budget_share(progress) * this.depth_factor(sub);
             this.solve_scaled(
                 sub.instance(),
@@ -526,8 +487,12 @@ mod tests {
 
     #[test]
     fn string_share_grows_ruins_on_long_tours_only() {
-        let plain = SisrRecreate::new();
-        let grown = SisrRecreate::new().with_string_share(0.25);
+        let plain = SisrRecreate::default();
+        let grown = SisrRecreate::new(SisrParams {
+            string_share: 0.25,
+            ..SisrParams::default()
+        })
+        .unwrap();
         // Tours of 40: a quarter is 10 = L_max, nothing changes.
         assert_eq!(ruins(&plain, 6, 40, 300), ruins(&grown, 6, 40, 300));
         // Tours of 120: L_max and c̄ grow to 30.

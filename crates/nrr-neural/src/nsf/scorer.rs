@@ -4,7 +4,9 @@ use super::features::{NodeGraph, sg_features, sg_members};
 use super::model::NsfModel;
 use crate::error::NeuralError;
 use nrr_core::{Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
-use nrr_heuristics::PotentialScorer;
+use nrr_core::params::{Check, ParamError, Params};
+use nrr_heuristics::{PotentialParams, PotentialScorer};
+use serde::{Deserialize, Serialize};
 use ort::value::Tensor;
 use rand::Rng;
 use std::hash::{DefaultHasher, Hash, Hasher};
@@ -62,33 +64,62 @@ impl std::fmt::Debug for NsfScorer {
     }
 }
 
-impl NsfScorer {
-    /// A scorer running `model`, with the embedding cache on.
-    pub fn new(model: NsfModel) -> Self {
+/// Parameters of [`NsfScorer`].
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct NsfParams {
+    /// The model, not empty: a shipped model's name (e.g. `nsf-sisr`, the default) or the path
+    /// prefix of `<prefix>.json` and its two ONNX graphs, as the caller's model finder resolves
+    /// it (`nrr_config::Resources`; [`NsfScorer::new`] takes the loaded model).
+    pub model: String,
+    /// Random exploration, >= 0 (default 0: the model's scores as they are): `W · σ · U[0, 1)`
+    /// is added to every score, σ the standard deviation of the call's scores, the noise drawn
+    /// from the run's random stream, so runs stay reproducible.
+    pub exploration: f64,
+}
+
+impl Default for NsfParams {
+    fn default() -> Self {
         Self {
+            model: "nsf-sisr".into(),
+            exploration: 0.0,
+        }
+    }
+}
+
+impl Params for NsfParams {
+    fn check(&self, c: &mut Check) -> Result<(), ParamError> {
+        if self.model.is_empty() {
+            return Err(c.fail("model", "must name a model"));
+        }
+        c.non_negative("exploration", self.exploration)
+    }
+}
+
+impl NsfScorer {
+    /// A scorer running `model` with `params` (their `model` names it; it is not read here)
+    /// and the embedding cache on, or the first value out of range.
+    pub fn new(model: NsfModel, params: NsfParams) -> Result<Self, ParamError> {
+        params.validate()?;
+        Ok(Self {
             model,
             signals: PotentialScorer::default(),
-            fallback: PotentialScorer::default().with_noise(0.0),
+            fallback: PotentialScorer::new(PotentialParams {
+                noise: 0.0,
+                ..PotentialParams::default()
+            })?,
             cache: None,
             use_cache: true,
-            exploration: 0.0,
+            exploration: params.exploration,
             stats: NsfStats::default(),
             first_error: None,
-        }
+        })
     }
 
     /// Turns the embedding cache off (`false`: the encoder runs on every call; for tests and
     /// timing only, the scores are the same).
     pub fn with_cache(mut self, on: bool) -> Self {
         self.use_cache = on;
-        self
-    }
-
-    /// Adds `w · σ · U[0, 1)` to every score, σ the standard deviation of the call's scores
-    /// (default 0: the model's scores as they are). Noise drawn from the run's random stream,
-    /// so runs stay reproducible; negative values count as 0.
-    pub fn with_exploration(mut self, w: f64) -> Self {
-        self.exploration = w.max(0.0);
         self
     }
 
