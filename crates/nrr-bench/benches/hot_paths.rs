@@ -109,7 +109,7 @@ fn subgraphs(c: &mut Criterion) {
     for (name, mut builder) in builders {
         let mut r = rng();
         group.bench_function(name, |b| {
-            b.iter(|| black_box(builder.build(&problem, &state, &mut r)))
+            b.iter(|| black_box(builder.build(&problem, &state, &mut r).expect("sgs")))
         });
     }
     group.finish();
@@ -119,7 +119,9 @@ fn recreate(c: &mut Criterion) {
     let Some(problem) = x1001() else { return };
     let solution = savings_solution(&problem);
     let state = WorkingSolution::from_solution(problem.instance(), &solution);
-    let sgs = SweepSubGraphs::default().build(&problem, &state, &mut rng());
+    let sgs = SweepSubGraphs::default()
+        .build(&problem, &state, &mut rng())
+        .expect("sgs");
     let sg = sgs
         .iter()
         .min_by_key(|g| g.num_customers().abs_diff(100))

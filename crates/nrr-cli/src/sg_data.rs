@@ -17,7 +17,6 @@ use nrr_neural::BackendKind;
 use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
 use nrr_neural::nsf::labels::{LabelSchedule, LabelledSgs, LabellingScorer};
 use std::path::{Path, PathBuf};
-use std::sync::{Arc, Mutex};
 use std::time::Instant;
 
 /// Neighbours per node of the kNN graph stored with the data (the paper's K = 25).
@@ -221,12 +220,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let problem = Problem::new(instance);
         let graph = NodeGraph::new(problem.instance(), DATA_K)
             .with_context(|| format!("node graph of {}", path.display()))?;
-        let sink = Arc::new(Mutex::new(LabelledSgs::default()));
         let labeller = args.labeller(&method, &resources)?;
         let inner: Box<dyn Scorer> = drive
             .build(&resources)
             .with_context(|| format!("the --drive scorer for {}", path.display()))?;
-        let scorer = LabellingScorer::new(
+        let mut scorer = LabellingScorer::new(
             inner,
             labeller,
             graph.clone(),
@@ -235,19 +233,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                 max_groups: args.max_groups,
             },
             args.seed,
-            sink.clone(),
         );
-        let error = scorer.error_slot();
         let engine = method
             .engine(&problem, &resources)?
-            .with_scorer(Box::new(scorer))
+            .with_scorer(&mut scorer)
             .with_stop(Stop::Iterations(args.iterations))
             .with_seed(args.seed);
-        let result = engine.run()?;
-        if let Some(e) = error.lock().unwrap_or_else(|e| e.into_inner()).take() {
-            bail!("labelling {} failed: {e}", path.display());
-        }
-        let data = std::mem::take(&mut *sink.lock().unwrap_or_else(|e| e.into_inner()));
+        let result = engine
+            .run()
+            .with_context(|| format!("labelling {} failed", path.display()))?;
+        let data = scorer.into_data();
         let run_codes = [args.seed as i64, args.drive.code(), args.recreate.code()];
         write_npz(&target, &problem, &graph, &data, run_codes)?;
         let gains: f64 = data.gain.iter().sum();

@@ -201,6 +201,10 @@ fn build_scorer(
     Ok(match c {
         ScorerConfig::Random => Box::new(h::RandomScorer),
         ScorerConfig::Potential(p) => Box::new(h::PotentialScorer::new(p.clone())?),
+        ScorerConfig::Fallback { primary, fallback } => Box::new(nrr_core::FallbackScorer::new(
+            build_scorer(primary, resources)?,
+            build_scorer(fallback, resources)?,
+        )),
         #[cfg(feature = "neural")]
         ScorerConfig::Nsf(p) => {
             let model = resources.load("NSF model", &p.model, |path, backend| {

@@ -77,11 +77,20 @@ impl SolverConfig {
         self.search.is_none()
     }
 
-    /// Whether building it needs the learned models (the POMO recreate or the NSF scorer).
+    /// Whether building it needs the learned models (the POMO recreate or the NSF scorer, also
+    /// as a part of a fallback scorer).
     pub fn uses_models(&self) -> bool {
+        fn learned(scorer: &sections::ScorerConfig) -> bool {
+            match scorer {
+                sections::ScorerConfig::Nsf(_) => true,
+                sections::ScorerConfig::Fallback { primary, fallback } => {
+                    learned(primary) || learned(fallback)
+                }
+                sections::ScorerConfig::Random | sections::ScorerConfig::Potential(_) => false,
+            }
+        }
         self.search.as_ref().is_some_and(|s| {
-            matches!(s.recreate, sections::RecreateConfig::Pomo(_))
-                || matches!(s.scorer, sections::ScorerConfig::Nsf(_))
+            matches!(s.recreate, sections::RecreateConfig::Pomo(_)) || learned(&s.scorer)
         })
     }
 
@@ -127,6 +136,9 @@ impl SolverConfig {
     }
 }
 
+/// Whether a table deserialises as the section type it is checked for.
+type Check = fn(&toml::Table) -> bool;
+
 /// The dotted key of the value a parse error is about, where the TOML parser cannot say: the
 /// `kind`-tagged sections are buffered before their variant is read, which loses the position
 /// of their keys. Each key of a failing section is tried alone with the section's `kind`.
@@ -135,7 +147,6 @@ fn culprit(text: &str) -> Option<String> {
         T::deserialize(toml::Value::Table(t.clone())).is_ok()
     }
     let root: toml::Table = toml::from_str(text).ok()?;
-    type Check = fn(&toml::Table) -> bool;
     let sections: [(&str, &str, Check); 6] = [
         ("init", "construction", check::<sections::Construction>),
         ("search", "subgraphs", check::<sections::SubGraphsConfig>),
@@ -148,19 +159,36 @@ fn culprit(text: &str) -> Option<String> {
         let Some(table) = root.get(parent)?.get(name).and_then(|v| v.as_table()) else {
             continue;
         };
-        if ok(table) {
-            continue;
+        if let Some(key) = culprit_in(&format!("{parent}.{name}"), table, ok) {
+            return Some(key);
         }
-        let kind = table.get("kind").cloned();
-        for (key, value) in table.iter().filter(|(k, _)| *k != "kind") {
-            let mut alone = toml::Table::new();
-            if let Some(kind) = &kind {
-                alone.insert("kind".into(), kind.clone());
-            }
-            alone.insert(key.clone(), value.clone());
-            if !ok(&alone) {
-                return Some(format!("{parent}.{name}.{key}"));
-            }
+    }
+    None
+}
+
+/// The key of the section `table` at `path` whose value `ok` rejects: looked for first in the
+/// nested sections of the same type (tables with a `kind`: a fallback scorer's `primary` and
+/// `fallback`), then each key tried alone with the section's `kind`.
+fn culprit_in(path: &str, table: &toml::Table, ok: Check) -> Option<String> {
+    if ok(table) {
+        return None;
+    }
+    for (key, value) in table {
+        if let Some(nested) = value.as_table().filter(|t| t.contains_key("kind"))
+            && let Some(found) = culprit_in(&format!("{path}.{key}"), nested, ok)
+        {
+            return Some(found);
+        }
+    }
+    let kind = table.get("kind").cloned();
+    for (key, value) in table.iter().filter(|(k, _)| *k != "kind") {
+        let mut alone = toml::Table::new();
+        if let Some(kind) = &kind {
+            alone.insert("kind".into(), kind.clone());
+        }
+        alone.insert(key.clone(), value.clone());
+        if !ok(&alone) {
+            return Some(format!("{path}.{key}"));
         }
     }
     None

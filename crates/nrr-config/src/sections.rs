@@ -159,7 +159,7 @@ pub enum SubGraphsConfig {
 
 /// SG scoring.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "kebab-case")]
+#[serde(tag = "kind", rename_all = "kebab-case", deny_unknown_fields)]
 #[non_exhaustive]
 pub enum ScorerConfig {
     /// Uniform random scores (`RandomScorer`).
@@ -168,6 +168,26 @@ pub enum ScorerConfig {
     Potential(PotentialParams),
     /// The learned neural scoring function (`NsfScorer`, feature `neural`).
     Nsf(NsfParams),
+    /// `primary`'s scores; a call it fails is answered by `fallback` (`FallbackScorer`, which
+    /// counts them), e.g. the learned scorer with the potential score where the model cannot
+    /// score an instance. Its sections are `[search.scorer.primary]` and
+    /// `[search.scorer.fallback]`; by default NSF and potential.
+    Fallback {
+        /// The scorer asked first.
+        #[serde(default = "nsf_scorer")]
+        primary: Box<ScorerConfig>,
+        /// The scorer that answers the calls `primary` fails.
+        #[serde(default = "potential_scorer")]
+        fallback: Box<ScorerConfig>,
+    },
+}
+
+fn nsf_scorer() -> Box<ScorerConfig> {
+    Box::new(ScorerConfig::Nsf(NsfParams::default()))
+}
+
+fn potential_scorer() -> Box<ScorerConfig> {
+    Box::new(ScorerConfig::Potential(PotentialParams::default()))
 }
 
 /// SG selection.
@@ -241,6 +261,7 @@ impl ScorerConfig {
             ScorerConfig::Random => "random",
             ScorerConfig::Potential(_) => "potential",
             ScorerConfig::Nsf(_) => "nsf",
+            ScorerConfig::Fallback { .. } => "fallback",
         }
     }
 }

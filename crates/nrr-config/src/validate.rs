@@ -53,11 +53,19 @@ fn validate_init(init: &InitConfig) -> Result<(), ParamError> {
 
 /// The ranges of the `search.scorer` section (also checked by [`ScorerConfig::build`]).
 pub(crate) fn validate_scorer(scorer: &ScorerConfig) -> Result<(), ParamError> {
-    let prefix = "search.scorer";
+    validate_scorer_at("search.scorer", scorer)
+}
+
+/// The ranges of a scorer section at `prefix` (a fallback scorer's nested ones below it).
+fn validate_scorer_at(prefix: &str, scorer: &ScorerConfig) -> Result<(), ParamError> {
     match scorer {
         ScorerConfig::Random => Ok(()),
         ScorerConfig::Potential(p) => p.validate_under(prefix),
         ScorerConfig::Nsf(p) => p.validate_under(prefix),
+        ScorerConfig::Fallback { primary, fallback } => {
+            validate_scorer_at(&format!("{prefix}.primary"), primary)?;
+            validate_scorer_at(&format!("{prefix}.fallback"), fallback)
+        }
     }
 }
 

@@ -346,6 +346,15 @@ struct Recreated {
     gain: f64,
 }
 
+/// The error of the `stage` strategy `name`, as the run reports it.
+fn failed(stage: &'static str, name: &str, source: StrategyError) -> EngineError {
+    EngineError::Strategy {
+        stage,
+        name: name.to_string(),
+        source,
+    }
+}
+
 fn improves(new: f64, old: f64) -> bool {
     new < old - 1e-9 * old.abs().max(1.0)
 }
@@ -392,11 +401,7 @@ impl<'a> Run<'a> {
             None => {
                 let init = self.init.as_mut().ok_or(EngineError::Missing("init"))?;
                 init.initial(self.problem, &mut self.rng)
-                    .map_err(|source| EngineError::Strategy {
-                        stage: "init",
-                        name: init.name().to_string(),
-                        source,
-                    })?
+                    .map_err(|source| failed("init", init.name(), source))?
             }
         };
         solution
@@ -547,7 +552,10 @@ impl<'a> Run<'a> {
         let iteration = self.stats.iterations;
 
         let t = Instant::now();
-        let mut subgraphs = self.subgraphs.build(problem, state, &mut self.rng);
+        let mut subgraphs = self
+            .subgraphs
+            .build(problem, state, &mut self.rng)
+            .map_err(|source| failed("subgraphs", self.subgraphs.name(), source))?;
         if self.tabu_tenure > 0 {
             self.tabu.retain(|_, until| *until > iteration);
             let open: Vec<SubGraph> = subgraphs
@@ -571,7 +579,8 @@ impl<'a> Run<'a> {
         };
         let scores = self
             .scorer
-            .score(problem, state, &subgraphs, context, &mut self.rng);
+            .score(problem, state, &subgraphs, context, &mut self.rng)
+            .map_err(|source| failed("scorer", self.scorer.name(), source))?;
         if scores.len() != subgraphs.len() {
             let msg = format!("{} scores for {} SGs", scores.len(), subgraphs.len());
             return Err(self.contract("scorer", self.scorer.name(), msg));
@@ -581,7 +590,8 @@ impl<'a> Run<'a> {
         let t = Instant::now();
         let selection = self
             .selector
-            .select(problem, state, &subgraphs, &scores, &mut self.rng);
+            .select(problem, state, &subgraphs, &scores, &mut self.rng)
+            .map_err(|source| failed("selector", self.selector.name(), source))?;
         self.check_selection(&subgraphs, &selection)?;
         self.stats.time_select += t.elapsed();
 
@@ -599,11 +609,7 @@ impl<'a> Run<'a> {
         let solutions = self
             .recreate
             .recreate(&batch, deadline, &mut self.rng)
-            .map_err(|source| EngineError::Strategy {
-                stage: "recreate",
-                name: self.recreate.name().to_string(),
-                source,
-            })?;
+            .map_err(|source| failed("recreate", self.recreate.name(), source))?;
         if solutions.len() != batch.len() {
             let msg = format!(
                 "{} solutions for {} sub-problems",

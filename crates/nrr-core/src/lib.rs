@@ -6,13 +6,15 @@
 //!   feasibility check, and [`NeighbourLists`] that scale to 30,000 customers;
 //! - the five strategy traits of the ruin-recreate loop ([`InitialSolution`],
 //!   [`SubGraphBuilder`], [`Scorer`] with [`Selector`], [`Recreate`], [`Acceptance`]), the
-//!   built-in selection policies ([`select`]), [`Stop`] rules and [`Observer`]s;
+//!   built-in selection policies ([`select`]), [`FallbackScorer`] (a second scorer where the
+//!   first fails), [`Stop`] rules and [`Observer`]s;
 //! - the [`Engine`] that runs them ([`WorkingSolution`] keeps tour summaries incremental and
 //!   [`SubProblem`] turns a ruined [`SubGraph`] into a standalone CVRP).
 #![deny(missing_docs)]
 
 mod construct;
 mod engine;
+mod fallback;
 mod instance;
 mod neighbours;
 mod observer;
@@ -26,6 +28,7 @@ mod subgraph;
 
 pub use construct::construct;
 pub use engine::{Engine, EngineError, Restart, RestartFrom, RunResult, RunStats};
+pub use fallback::{FallbackError, FallbackScorer, FallbackStats};
 pub use instance::{DEPOT, ExplicitMatrix, Instance, InstanceError, Metric, NodeId};
 pub use neighbours::NeighbourLists;
 pub use observer::{Event, Observer, Trajectory, TrajectoryPoint};

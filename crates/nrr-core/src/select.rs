@@ -2,7 +2,7 @@
 
 use crate::params::{Check, ParamError, Params};
 use crate::state::{Problem, WorkingSolution};
-use crate::strategy::{Keep, Selection, Selector, SolverRng};
+use crate::strategy::{Keep, Selection, Selector, SolverRng, StrategyError};
 use crate::subgraph::SubGraph;
 use rand::Rng;
 use serde::{Deserialize, Serialize};
@@ -78,11 +78,15 @@ impl Selector for Greedy {
         _: &[SubGraph],
         scores: &[f64],
         rng: &mut SolverRng,
-    ) -> Selection {
-        Selection {
-            chosen: vec![ranked(scores, rng)[0]],
+    ) -> Result<Selection, StrategyError> {
+        let best = ranked(scores, rng)
+            .first()
+            .copied()
+            .ok_or("no SG to choose from")?;
+        Ok(Selection {
+            chosen: vec![best],
             keep: Keep::Best,
-        }
+        })
     }
 }
 
@@ -137,12 +141,12 @@ impl Selector for Sampling {
         _: &[SubGraph],
         scores: &[f64],
         rng: &mut SolverRng,
-    ) -> Selection {
+    ) -> Result<Selection, StrategyError> {
         let weights = softmax_weights(scores, self.params.temperature);
-        Selection {
+        Ok(Selection {
             chosen: draw_without_replacement(weights, 1, rng),
             keep: Keep::Best,
-        }
+        })
     }
 }
 
@@ -204,12 +208,12 @@ impl Selector for Multi {
         _: &[SubGraph],
         scores: &[f64],
         rng: &mut SolverRng,
-    ) -> Selection {
+    ) -> Result<Selection, StrategyError> {
         let weights = softmax_weights(scores, self.params.temperature);
-        Selection {
+        Ok(Selection {
             chosen: draw_without_replacement(weights, self.params.count, rng),
             keep: Keep::Best,
-        }
+        })
     }
 }
 
@@ -265,7 +269,7 @@ impl Selector for Disjoint {
         subgraphs: &[SubGraph],
         scores: &[f64],
         rng: &mut SolverRng,
-    ) -> Selection {
+    ) -> Result<Selection, StrategyError> {
         let mut chosen: Vec<usize> = Vec::with_capacity(self.params.max);
         for i in ranked(scores, rng) {
             if chosen.len() == self.params.max {
@@ -278,10 +282,10 @@ impl Selector for Disjoint {
                 chosen.push(i);
             }
         }
-        Selection {
+        Ok(Selection {
             chosen,
             keep: Keep::AllImproving,
-        }
+        })
     }
 }
 

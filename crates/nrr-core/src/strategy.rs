@@ -37,13 +37,13 @@ pub trait SubGraphBuilder: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
-    /// The candidate SGs of `state` (each a set of whole tours).
+    /// The candidate SGs of `state` (each a set of whole tours); an error ends the run.
     fn build(
         &mut self,
         problem: &Problem,
         state: &WorkingSolution,
         rng: &mut SolverRng,
-    ) -> Vec<SubGraph>;
+    ) -> Result<Vec<SubGraph>, StrategyError>;
 }
 
 /// What a scorer knows about the search besides the SGs.
@@ -71,7 +71,8 @@ pub trait Scorer: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
-    /// One score per SG, in the same order.
+    /// One score per SG, in the same order; an error ends the run (wrap the scorer in a
+    /// [`FallbackScorer`](crate::FallbackScorer) to answer with another one instead).
     fn score(
         &mut self,
         problem: &Problem,
@@ -79,7 +80,7 @@ pub trait Scorer: Send {
         subgraphs: &[SubGraph],
         context: ScoreContext,
         rng: &mut SolverRng,
-    ) -> Vec<f64>;
+    ) -> Result<Vec<f64>, StrategyError>;
 }
 
 /// Which recreated SGs go into the candidate solution.
@@ -106,7 +107,8 @@ pub trait Selector: Send {
     /// A short name for logs and summaries.
     fn name(&self) -> &str;
 
-    /// Chooses among `subgraphs` (never empty) of `state` given their `scores`.
+    /// Chooses among `subgraphs` (never empty) of `state` given their `scores`; an error ends
+    /// the run.
     fn select(
         &mut self,
         problem: &Problem,
@@ -114,7 +116,7 @@ pub trait Selector: Send {
         subgraphs: &[SubGraph],
         scores: &[f64],
         rng: &mut SolverRng,
-    ) -> Selection;
+    ) -> Result<Selection, StrategyError>;
 }
 
 /// Rebuilds a batch of ruined SGs, each as a standalone CVRP.
@@ -207,7 +209,12 @@ forward!(InitialSolution {
     fn initial(&mut self, problem: &Problem, rng: &mut SolverRng) -> Result<Solution, StrategyError>;
 });
 forward!(SubGraphBuilder {
-    fn build(&mut self, problem: &Problem, state: &WorkingSolution, rng: &mut SolverRng) -> Vec<SubGraph>;
+    fn build(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        rng: &mut SolverRng
+    ) -> Result<Vec<SubGraph>, StrategyError>;
 });
 forward!(Scorer {
     fn score(
@@ -217,7 +224,7 @@ forward!(Scorer {
         subgraphs: &[SubGraph],
         context: ScoreContext,
         rng: &mut SolverRng
-    ) -> Vec<f64>;
+    ) -> Result<Vec<f64>, StrategyError>;
 });
 forward!(Selector {
     fn select(
@@ -227,7 +234,7 @@ forward!(Selector {
         subgraphs: &[SubGraph],
         scores: &[f64],
         rng: &mut SolverRng
-    ) -> Selection;
+    ) -> Result<Selection, StrategyError>;
 });
 forward!(Recreate {
     fn recreate(

@@ -48,15 +48,21 @@ impl SubGraphBuilder for Chunks {
     fn name(&self) -> &str {
         "chunks"
     }
-    fn build(&mut self, _: &Problem, s: &WorkingSolution, rng: &mut SolverRng) -> Vec<SubGraph> {
+    fn build(
+        &mut self,
+        _: &Problem,
+        s: &WorkingSolution,
+        rng: &mut SolverRng,
+    ) -> Result<Vec<SubGraph>, StrategyError> {
         let mut ids: Vec<TourId> = (0..s.tours().len()).collect();
         // shuffle so that different tours meet
         for i in (1..ids.len()).rev() {
             ids.swap(i, rng.random_range(0..=i));
         }
-        ids.chunks(self.0)
+        Ok(ids
+            .chunks(self.0)
             .map(|c| SubGraph::new(s, c.to_vec()))
-            .collect()
+            .collect())
     }
 }
 
@@ -72,8 +78,8 @@ impl Scorer for RandomScores {
         sgs: &[SubGraph],
         _: ScoreContext,
         rng: &mut SolverRng,
-    ) -> Vec<f64> {
-        sgs.iter().map(|_| rng.random()).collect()
+    ) -> Result<Vec<f64>, StrategyError> {
+        Ok(sgs.iter().map(|_| rng.random()).collect())
     }
 }
 
@@ -325,11 +331,11 @@ fn broken_strategies_are_reported_not_trusted() {
             _: &[SubGraph],
             _: &[f64],
             _: &mut SolverRng,
-        ) -> Selection {
-            Selection {
+        ) -> Result<Selection, StrategyError> {
+            Ok(Selection {
                 chosen: vec![0, 0],
                 keep: Keep::AllImproving,
-            }
+            })
         }
     }
     struct DropsACustomer;
@@ -451,4 +457,136 @@ fn sub_problems_carry_the_runs_time_budget() {
     assert!(budgets(Stop::Iterations(3)).iter().all(Option::is_none));
     let both = Stop::any([Stop::Iterations(3), Stop::Time(hour)]);
     assert!(budgets(both).iter().all(Option::is_none));
+}
+
+/// Builds, scores or selects like the strategies above, but fails on call `at` (from 0).
+struct FailsAt {
+    at: u64,
+    calls: u64,
+}
+
+impl FailsAt {
+    fn new(at: u64) -> Self {
+        Self { at, calls: 0 }
+    }
+
+    fn call(&mut self) -> Result<(), StrategyError> {
+        let call = self.calls;
+        self.calls += 1;
+        if call == self.at {
+            return Err(format!("call {call} failed").into());
+        }
+        Ok(())
+    }
+}
+
+impl SubGraphBuilder for FailsAt {
+    fn name(&self) -> &str {
+        "failing-builder"
+    }
+    fn build(
+        &mut self,
+        p: &Problem,
+        s: &WorkingSolution,
+        rng: &mut SolverRng,
+    ) -> Result<Vec<SubGraph>, StrategyError> {
+        self.call()?;
+        Chunks(6).build(p, s, rng)
+    }
+}
+
+impl Scorer for FailsAt {
+    fn name(&self) -> &str {
+        "failing-scorer"
+    }
+    fn score(
+        &mut self,
+        p: &Problem,
+        s: &WorkingSolution,
+        sgs: &[SubGraph],
+        c: ScoreContext,
+        rng: &mut SolverRng,
+    ) -> Result<Vec<f64>, StrategyError> {
+        self.call()?;
+        RandomScores.score(p, s, sgs, c, rng)
+    }
+}
+
+impl Selector for FailsAt {
+    fn name(&self) -> &str {
+        "failing-selector"
+    }
+    fn select(
+        &mut self,
+        p: &Problem,
+        s: &WorkingSolution,
+        sgs: &[SubGraph],
+        scores: &[f64],
+        rng: &mut SolverRng,
+    ) -> Result<Selection, StrategyError> {
+        self.call()?;
+        Disjoint::default().select(p, s, sgs, scores, rng)
+    }
+}
+
+/// The stage and strategy of a failed run, and its error's message.
+fn strategy_error(err: EngineError) -> (&'static str, String, String) {
+    match err {
+        EngineError::Strategy {
+            stage,
+            name,
+            source,
+        } => (stage, name, source.to_string()),
+        other => panic!("expected EngineError::Strategy, got {other}"),
+    }
+}
+
+#[test]
+fn a_failing_builder_scorer_or_selector_ends_the_run_naming_its_stage() {
+    let problem = Problem::new(random_instance(60, 7));
+    let run = |engine: Engine| engine.with_stop(Stop::Iterations(10)).run().unwrap_err();
+
+    let mut builder = FailsAt::new(3);
+    let err = run(engine(&problem, Box::new(Disjoint::default())).with_subgraphs(&mut builder));
+    assert_eq!(
+        err.to_string(),
+        "subgraphs strategy `failing-builder` failed: call 3 failed"
+    );
+    let expected = (
+        "subgraphs",
+        "failing-builder".to_string(),
+        "call 3 failed".into(),
+    );
+    assert_eq!(strategy_error(err), expected);
+    assert_eq!(builder.calls, 4, "the run stops at the first error");
+
+    let mut scorer = FailsAt::new(2);
+    let err = run(engine(&problem, Box::new(Disjoint::default())).with_scorer(&mut scorer));
+    let expected = (
+        "scorer",
+        "failing-scorer".to_string(),
+        "call 2 failed".into(),
+    );
+    assert_eq!(strategy_error(err), expected);
+    assert_eq!(scorer.calls, 3);
+
+    let err = run(engine(&problem, Box::new(FailsAt::new(0))));
+    let expected = (
+        "selector",
+        "failing-selector".to_string(),
+        "call 0 failed".into(),
+    );
+    assert_eq!(strategy_error(err), expected);
+
+    // A fallback scorer keeps the run going and counts the call it answered.
+    let mut fallback = FallbackScorer::new(FailsAt::new(2), RandomScores);
+    let result = engine(&problem, Box::new(Disjoint::default()))
+        .with_scorer(&mut fallback)
+        .with_stop(Stop::Iterations(10))
+        .run()
+        .unwrap();
+    assert_eq!(result.stats.iterations, 10);
+    let stats = fallback.stats();
+    assert_eq!((stats.calls, stats.fallbacks), (10, 1));
+    assert_eq!(stats.first_error.as_deref(), Some("call 2 failed"));
 }

@@ -61,13 +61,13 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     ];
     for mut builder in builders {
         let t = Instant::now();
-        let sgs = builder.build(&problem, &state, &mut rng);
+        let sgs = builder.build(&problem, &state, &mut rng)?;
         let build = t.elapsed().as_secs_f64();
         let mut scorer = PotentialScorer::default();
         let t = Instant::now();
         for iteration in 0..10 {
             let context = ScoreContext::new(iteration, 0.0);
-            scorer.score(&problem, &state, &sgs, context, &mut rng);
+            scorer.score(&problem, &state, &sgs, context, &mut rng)?;
         }
         println!(
             "{:>8}: {} SGs in {:.2} ms, potential scoring {:.2} ms per call",

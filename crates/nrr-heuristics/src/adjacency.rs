@@ -3,7 +3,9 @@
 
 use crate::subgraphs::{ClosingRule, SweepSgParams, check_closing};
 use nrr_core::params::{Check, ParamError, Params};
-use nrr_core::{Problem, SolverRng, SubGraph, SubGraphBuilder, TourId, WorkingSolution};
+use nrr_core::{
+    Problem, SolverRng, StrategyError, SubGraph, SubGraphBuilder, TourId, WorkingSolution,
+};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::BinaryHeap;
@@ -163,10 +165,10 @@ impl SubGraphBuilder for AdjacencySubGraphs {
         problem: &Problem,
         state: &WorkingSolution,
         rng: &mut SolverRng,
-    ) -> Vec<SubGraph> {
+    ) -> Result<Vec<SubGraph>, StrategyError> {
         let t = state.tours().len();
         if t == 0 {
-            return Vec::new();
+            return Ok(Vec::new());
         }
         let sizes: Vec<usize> = state.tours().iter().map(|x| x.len()).collect();
         let rule = self.closing_rule(sizes.iter().sum());
@@ -219,10 +221,10 @@ impl SubGraphBuilder for AdjacencySubGraphs {
         if !current.is_empty() {
             merge_leftover(&mut groups, current, &group_of, &adjacency, &sizes, rule);
         }
-        groups
+        Ok(groups
             .into_iter()
             .map(|g| SubGraph::new(state, g))
-            .collect()
+            .collect())
     }
 }
 
@@ -306,7 +308,7 @@ mod tests {
         let mut builder = adjacency(60, 2);
         for seed in 0..20 {
             let mut rng = SolverRng::seed_from_u64(seed);
-            let sgs = builder.build(&problem, &state, &mut rng);
+            let sgs = builder.build(&problem, &state, &mut rng).unwrap();
             let mut seen = vec![0; state.tours().len()];
             for sg in &sgs {
                 for &t in sg.tours() {
@@ -327,7 +329,9 @@ mod tests {
         let linked = |a: TourId, b: TourId| adjacency[a].iter().any(|&(x, _)| x == b);
         let mut shapes = std::collections::HashSet::new();
         for seed in 0..10 {
-            let sgs = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(seed));
+            let sgs = builder
+                .build(&problem, &state, &mut SolverRng::seed_from_u64(seed))
+                .unwrap();
             for sg in &sgs {
                 shapes.insert(sg.key());
                 // Grown along links: every tour but the first is linked to an earlier one,
@@ -354,13 +358,18 @@ mod tests {
     fn deterministic_per_seed_and_empty_without_tours() {
         let (problem, state) = strips(4, 5, 8);
         let mut builder = adjacency(30, 2);
-        let a = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(3));
-        let b = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(3));
+        let a = builder
+            .build(&problem, &state, &mut SolverRng::seed_from_u64(3))
+            .unwrap();
+        let b = builder
+            .build(&problem, &state, &mut SolverRng::seed_from_u64(3))
+            .unwrap();
         assert_eq!(a, b);
         let empty = WorkingSolution::from_solution(problem.instance(), &Solution::new(vec![]));
         assert!(
             builder
                 .build(&problem, &empty, &mut SolverRng::seed_from_u64(3))
+                .unwrap()
                 .is_empty()
         );
     }
@@ -369,7 +378,9 @@ mod tests {
     fn tour_minimum_sizes_sgs_in_tours() {
         let (problem, state) = strips(6, 4, 10);
         let mut builder = adjacency(20, 6);
-        let sgs = builder.build(&problem, &state, &mut SolverRng::seed_from_u64(1));
+        let sgs = builder
+            .build(&problem, &state, &mut SolverRng::seed_from_u64(1))
+            .unwrap();
         assert_eq!(sgs.len(), 4);
         assert!(sgs.iter().all(|g| g.tours().len() == 6));
     }

@@ -1,7 +1,9 @@
 //! Model-free SG scorers: uniform random (the RR baseline) and a cheap heuristic potential.
 
 use nrr_core::params::{Check, ParamError, Params};
-use nrr_core::{DEPOT, Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
+use nrr_core::{
+    DEPOT, Problem, ScoreContext, Scorer, SolverRng, StrategyError, SubGraph, WorkingSolution,
+};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
@@ -22,8 +24,8 @@ impl Scorer for RandomScorer {
         subgraphs: &[SubGraph],
         _: ScoreContext,
         rng: &mut SolverRng,
-    ) -> Vec<f64> {
-        subgraphs.iter().map(|_| rng.random::<f64>()).collect()
+    ) -> Result<Vec<f64>, StrategyError> {
+        Ok(subgraphs.iter().map(|_| rng.random::<f64>()).collect())
     }
 }
 
@@ -302,10 +304,10 @@ impl Scorer for PotentialScorer {
         subgraphs: &[SubGraph],
         context: ScoreContext,
         rng: &mut SolverRng,
-    ) -> Vec<f64> {
+    ) -> Result<Vec<f64>, StrategyError> {
         let signals = self.signals(problem, state, subgraphs, context.iteration);
         let z = standardised_rho(&signals);
-        signals
+        Ok(signals
             .iter()
             .zip(z)
             .map(|(s, z)| {
@@ -314,7 +316,7 @@ impl Scorer for PotentialScorer {
                     + self.params.slack_weight * s.slack
                     + self.params.noise * rng.random::<f64>()
             })
-            .collect()
+            .collect())
     }
 }
 
@@ -360,7 +362,9 @@ mod tests {
         let (problem, state) = setup(2);
         let sgs = vec![SubGraph::new(&state, vec![0, 1]); 1000];
         let mut rng = SolverRng::seed_from_u64(0);
-        let s = RandomScorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
+        let s = RandomScorer
+            .score(&problem, &state, &sgs, ctx(0), &mut rng)
+            .unwrap();
         assert_eq!(s.len(), 1000);
         assert!(s.iter().all(|&x| (0.0..1.0).contains(&x)));
         let mean = s.iter().sum::<f64>() / 1000.0;
@@ -380,11 +384,15 @@ mod tests {
         })
         .unwrap();
         let mut rng = SolverRng::seed_from_u64(0);
-        let first = scorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
+        let first = scorer
+            .score(&problem, &state, &sgs, ctx(0), &mut rng)
+            .unwrap();
         assert!(first[1] > first[0], "{first:?}");
         let mut last = first.clone();
         for it in 1..6 {
-            let s = scorer.score(&problem, &state, &sgs, ctx(it), &mut rng);
+            let s = scorer
+                .score(&problem, &state, &sgs, ctx(it), &mut rng)
+                .unwrap();
             assert!(s[0] <= last[0] && s[1] <= last[1]);
             last = s;
         }
@@ -405,7 +413,9 @@ mod tests {
         let mut rng = SolverRng::seed_from_u64(0);
         let all = vec![SubGraph::new(&state, vec![0, 1, 2, 3])];
         assert_eq!(
-            scorer.score(&problem, &state, &all, ctx(0), &mut rng),
+            scorer
+                .score(&problem, &state, &all, ctx(0), &mut rng)
+                .unwrap(),
             vec![0.0]
         );
         // Recreate tours {1, 2} and {3, 4} as {1, 3} and {2, 4}.
@@ -420,10 +430,14 @@ mod tests {
             SubGraph::new(&state, vec![find(1), find(2)]), // fresh + fresh
             SubGraph::new(&state, vec![find(5), find(7)]), // old + old
         ];
-        let s = scorer.score(&problem, &state, &sgs, ctx(1), &mut rng);
+        let s = scorer
+            .score(&problem, &state, &sgs, ctx(1), &mut rng)
+            .unwrap();
         assert_eq!(s, vec![1.0, 0.0, 0.0]);
         // After the fresh window, nothing is fresh any more.
-        let s = scorer.score(&problem, &state, &sgs, ctx(10), &mut rng);
+        let s = scorer
+            .score(&problem, &state, &sgs, ctx(10), &mut rng)
+            .unwrap();
         assert_eq!(s, vec![0.0, 0.0, 0.0]);
     }
 
@@ -441,7 +455,9 @@ mod tests {
                 ..PotentialParams::default()
             })
             .unwrap();
-            let s = scorer.score(&problem, &state, &sgs, ctx(0), &mut rng);
+            let s = scorer
+                .score(&problem, &state, &sgs, ctx(0), &mut rng)
+                .unwrap();
             assert_eq!(s, vec![expected]);
         }
     }

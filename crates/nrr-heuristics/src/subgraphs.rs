@@ -6,7 +6,9 @@
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use nrr_core::params::{Check, ParamError, Params};
-use nrr_core::{Problem, SolverRng, SubGraph, SubGraphBuilder, TourId, WorkingSolution};
+use nrr_core::{
+    Problem, SolverRng, StrategyError, SubGraph, SubGraphBuilder, TourId, WorkingSolution,
+};
 use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::collections::HashSet;
@@ -273,17 +275,17 @@ impl SubGraphBuilder for SweepSubGraphs {
         problem: &Problem,
         state: &WorkingSolution,
         rng: &mut SolverRng,
-    ) -> Vec<SubGraph> {
+    ) -> Result<Vec<SubGraph>, StrategyError> {
         let tours = state.tours().len();
         if tours == 0 {
-            return Vec::new();
+            return Ok(Vec::new());
         }
         let order = angular_tour_order(problem, state);
         let sizes: Vec<usize> = state.tours().iter().map(|t| t.len()).collect();
         let offset = rng.random_range(0..tours);
         let forward = |s: usize| order[s..].iter().chain(&order[..s]).copied();
         if self.params.disjoint {
-            return unique_subgraphs(state, self.group(forward(offset), &sizes));
+            return Ok(unique_subgraphs(state, self.group(forward(offset), &sizes)));
         }
         let starts = self.params.starts.min(tours);
         let mut groups = Vec::new();
@@ -293,7 +295,7 @@ impl SubGraphBuilder for SweepSubGraphs {
             let backward = order[..=s].iter().rev().chain(order[s + 1..].iter().rev());
             groups.extend(self.group(backward.copied(), &sizes));
         }
-        unique_subgraphs(state, groups)
+        Ok(unique_subgraphs(state, groups))
     }
 }
 
@@ -402,7 +404,7 @@ impl SubGraphBuilder for TourKnn {
         problem: &Problem,
         state: &WorkingSolution,
         _rng: &mut SolverRng,
-    ) -> Vec<SubGraph> {
+    ) -> Result<Vec<SubGraph>, StrategyError> {
         let groups = nearest_tours(problem, state, self.params.k)
             .into_iter()
             .enumerate()
@@ -411,7 +413,7 @@ impl SubGraphBuilder for TourKnn {
                 near
             })
             .collect();
-        unique_subgraphs(state, groups)
+        Ok(unique_subgraphs(state, groups))
     }
 }
 
@@ -485,10 +487,10 @@ impl SubGraphBuilder for AddNn {
         problem: &Problem,
         state: &WorkingSolution,
         _rng: &mut SolverRng,
-    ) -> Vec<SubGraph> {
+    ) -> Result<Vec<SubGraph>, StrategyError> {
         let tours = state.tours();
         if tours.is_empty() {
-            return Vec::new();
+            return Ok(Vec::new());
         }
         let mut sizes: Vec<usize> = tours.iter().map(|t| t.len()).collect();
         let mid = sizes.len() / 2;
@@ -520,7 +522,7 @@ impl SubGraphBuilder for AddNn {
                 group
             })
             .collect();
-        unique_subgraphs(state, groups)
+        Ok(unique_subgraphs(state, groups))
     }
 }
 
@@ -563,7 +565,9 @@ mod tests {
     fn disjoint_sweep_partitions_with_sizes_in_bounds() {
         let (problem, state) = sectors(40, 10);
         let mut rng = SolverRng::seed_from_u64(1);
-        let sgs = SweepSubGraphs::default().build(&problem, &state, &mut rng);
+        let sgs = SweepSubGraphs::default()
+            .build(&problem, &state, &mut rng)
+            .unwrap();
         let mut count = [0; 40];
         for g in &sgs {
             for &t in g.tours() {
@@ -581,7 +585,10 @@ mod tests {
     fn sweep_sgs_are_angular_neighbours() {
         let (problem, state) = sectors(40, 10);
         let mut rng = SolverRng::seed_from_u64(2);
-        for g in SweepSubGraphs::default().build(&problem, &state, &mut rng) {
+        for g in SweepSubGraphs::default()
+            .build(&problem, &state, &mut rng)
+            .unwrap()
+        {
             // Tours t..t+9 (mod 40) are angular neighbours.
             let t = g.tours();
             let contiguous = t.windows(2).filter(|w| w[1] != w[0] + 1).count();
@@ -597,7 +604,8 @@ mod tests {
             disjoint: false,
             ..SweepSgParams::default()
         })
-            .build(&problem, &state, &mut rng);
+        .build(&problem, &state, &mut rng)
+        .unwrap();
         assert!(sgs.len() > 4);
         let keys: HashSet<u64> = sgs.iter().map(SubGraph::key).collect();
         assert_eq!(keys.len(), sgs.len());
@@ -620,14 +628,16 @@ mod tests {
             target: 200,
             ..SweepSgParams::default()
         };
-        let pairs = sweep(by_size.clone()).build(&problem, &state, &mut rng);
+        let pairs = sweep(by_size.clone())
+            .build(&problem, &state, &mut rng)
+            .unwrap();
         assert!(pairs.iter().all(|g| g.tours().len() <= 3));
         let five = SweepSgParams {
             min_tours: 5,
             ..by_size.clone()
         };
         let mut by_tours = sweep(five.clone());
-        let sgs = by_tours.build(&problem, &state, &mut rng);
+        let sgs = by_tours.build(&problem, &state, &mut rng).unwrap();
         let mut count = [0; 23];
         for g in &sgs {
             assert!((5..10).contains(&g.tours().len()), "{:?}", g.tours());
@@ -665,7 +675,9 @@ mod tests {
     fn tour_knn_takes_nearest_tours() {
         let (problem, state) = sectors(40, 10);
         let mut rng = SolverRng::seed_from_u64(4);
-        let sgs = TourKnn::default().build(&problem, &state, &mut rng);
+        let sgs = TourKnn::default()
+            .build(&problem, &state, &mut rng)
+            .unwrap();
         assert_eq!(sgs.len(), 40);
         for g in &sgs {
             assert_eq!(g.tours().len(), 9);
@@ -703,7 +715,7 @@ mod tests {
     fn add_nn_sizes_near_target() {
         let (problem, state) = sectors(40, 10);
         let mut rng = SolverRng::seed_from_u64(5);
-        for g in AddNn::default().build(&problem, &state, &mut rng) {
+        for g in AddNn::default().build(&problem, &state, &mut rng).unwrap() {
             assert_eq!(g.num_customers(), 100);
         }
         for g in AddNn::new(AddNnParams {
@@ -712,6 +724,7 @@ mod tests {
         })
         .unwrap()
             .build(&problem, &state, &mut rng)
+            .unwrap()
         {
             assert_eq!(g.num_customers(), 110);
         }
@@ -732,10 +745,10 @@ mod tests {
         ];
         let empty = WorkingSolution::from_solution(problem.instance(), &Solution::default());
         for mut b in builders {
-            let sgs = b.build(&problem, &state, &mut rng);
+            let sgs = b.build(&problem, &state, &mut rng).unwrap();
             assert_eq!(sgs.len(), 1, "{}", b.name());
             assert_eq!(sgs[0].tours(), &[0]);
-            assert!(b.build(&problem, &empty, &mut rng).is_empty());
+            assert!(b.build(&problem, &empty, &mut rng).unwrap().is_empty());
         }
     }
 }

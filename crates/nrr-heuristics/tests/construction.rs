@@ -80,7 +80,9 @@ fn assert_sweep_sizes(state: &WorkingSolution, sgs: &[SubGraph], target: f64) {
 
 fn check_builders(problem: &Problem, state: &WorkingSolution, rng: &mut SolverRng) {
     let tours = state.tours().len();
-    let sgs = SweepSubGraphs::default().build(problem, state, rng);
+    let sgs = SweepSubGraphs::default()
+        .build(problem, state, rng)
+        .unwrap();
     assert_valid_sgs(state, &sgs);
     assert_partition(state, &sgs);
     for i in 0..sgs.len() {
@@ -97,9 +99,10 @@ fn check_builders(problem: &Problem, state: &WorkingSolution, rng: &mut SolverRn
         ..SweepSgParams::default()
     })
     .unwrap()
-    .build(problem, state, rng);
+    .build(problem, state, rng)
+    .unwrap();
     assert_valid_sgs(state, &sgs);
-    let sgs = TourKnn::default().build(problem, state, rng);
+    let sgs = TourKnn::default().build(problem, state, rng).unwrap();
     assert_valid_sgs(state, &sgs);
     assert!(sgs.len() <= tours);
     assert!(sgs.iter().all(|g| g.tours().len() == tours.min(9)));
@@ -108,7 +111,10 @@ fn check_builders(problem: &Problem, state: &WorkingSolution, rng: &mut SolverRn
             rule,
             ..AddNnParams::default()
         };
-        let sgs = AddNn::new(params).unwrap().build(problem, state, rng);
+        let sgs = AddNn::new(params)
+            .unwrap()
+            .build(problem, state, rng)
+            .unwrap();
         assert_valid_sgs(state, &sgs);
         assert!(!sgs.is_empty() || tours == 0);
     }
@@ -146,13 +152,15 @@ fn scorers_give_one_score_per_sg() {
     let mut rng = SolverRng::seed_from_u64(1);
     let sol = Savings::default().initial(&problem, &mut rng).unwrap();
     let state = WorkingSolution::from_solution(problem.instance(), &sol);
-    let sgs = TourKnn::default().build(&problem, &state, &mut rng);
+    let sgs = TourKnn::default()
+        .build(&problem, &state, &mut rng)
+        .unwrap();
     let scorers: Vec<Box<dyn Scorer>> =
         vec![Box::new(RandomScorer), Box::new(PotentialScorer::default())];
     for mut s in scorers {
         for iteration in 0..3 {
             let context = ScoreContext::new(iteration, 0.0);
-            let scores = s.score(&problem, &state, &sgs, context, &mut rng);
+            let scores = s.score(&problem, &state, &sgs, context, &mut rng).unwrap();
             assert_eq!(scores.len(), sgs.len(), "{}", s.name());
             assert!(scores.iter().all(|x| x.is_finite()));
         }

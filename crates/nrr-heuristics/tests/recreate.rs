@@ -429,7 +429,7 @@ impl SubGraphBuilder for RandomGroups {
         _: &Problem,
         state: &WorkingSolution,
         rng: &mut SolverRng,
-    ) -> Vec<SubGraph> {
+    ) -> Result<Vec<SubGraph>, StrategyError> {
         let mut tours: Vec<usize> = (0..state.tours().len()).collect();
         tours.shuffle(rng);
         let mut out = Vec::new();
@@ -445,7 +445,7 @@ impl SubGraphBuilder for RandomGroups {
         if !group.is_empty() {
             out.push(SubGraph::new(state, group));
         }
-        out
+        Ok(out)
     }
 }
 
@@ -461,8 +461,8 @@ impl Scorer for Zero {
         sgs: &[SubGraph],
         _: ScoreContext,
         _: &mut SolverRng,
-    ) -> Vec<f64> {
-        vec![0.0; sgs.len()]
+    ) -> Result<Vec<f64>, StrategyError> {
+        Ok(vec![0.0; sgs.len()])
     }
 }
 

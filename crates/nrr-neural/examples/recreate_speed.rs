@@ -54,7 +54,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
         target,
         ..SweepSgParams::default()
     })?
-    .build(&problem, &state, &mut rng);
+    .build(&problem, &state, &mut rng)?;
     let mut batch: Vec<SubProblem> = graphs
         .iter()
         .take(sgs)
@@ -67,7 +67,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             disjoint: false,
             ..SweepSgParams::default()
         })?
-        .build(&problem, &state, &mut rng);
+        .build(&problem, &state, &mut rng)?;
         let have: Vec<u64> = graphs.iter().map(|g| g.key()).collect();
         batch.extend(
             more.iter()

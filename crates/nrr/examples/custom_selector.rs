@@ -23,7 +23,7 @@ impl Selector for FarthestFromDepot {
         subgraphs: &[SubGraph],
         _scores: &[f64],
         _rng: &mut SolverRng,
-    ) -> Selection {
+    ) -> Result<Selection, StrategyError> {
         let depot = problem.instance().depot();
         let distance = |g: &SubGraph| {
             let total: f64 = g
@@ -35,11 +35,11 @@ impl Selector for FarthestFromDepot {
         };
         let farthest = (0..subgraphs.len())
             .max_by(|&a, &b| distance(&subgraphs[a]).total_cmp(&distance(&subgraphs[b])))
-            .expect("the engine never passes an empty list");
-        Selection {
+            .ok_or("no SG to choose from")?; // an error ends the run, naming this selector
+        Ok(Selection {
             chosen: vec![farthest],
             keep: Keep::Best,
-        }
+        })
     }
 }
 

@@ -3,11 +3,11 @@
 
 use super::features::{NodeGraph, SG_FEATURES, sg_features};
 use nrr_core::{
-    Problem, Recreate, ScoreContext, Scorer, SolverRng, SubGraph, SubProblem, WorkingSolution,
+    Problem, Recreate, ScoreContext, Scorer, SolverRng, StrategyError, SubGraph, SubProblem,
+    WorkingSolution,
 };
 use nrr_heuristics::PotentialScorer;
 use rand::SeedableRng;
-use std::sync::{Arc, Mutex};
 
 /// The labelled SGs of one run (one instance), in the order they were scored.
 #[derive(Debug, Clone, Default, PartialEq)]
@@ -56,11 +56,39 @@ pub struct LabelSchedule {
     pub max_groups: usize,
 }
 
+/// Why a labelled iteration failed (the scoring call, and with it the run, then fails).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum LabelError {
+    /// The labelling recreate returned an error.
+    #[error("the labelling recreate `{name}` failed: {source}")]
+    Recreate {
+        /// The recreate's name.
+        name: String,
+        /// Its error.
+        #[source]
+        source: StrategyError,
+    },
+    /// The labelling recreate returned another number of solutions than it was given SGs.
+    #[error("the labelling recreate `{name}` returned {solutions} solutions for {sgs} SGs")]
+    Count {
+        /// The recreate's name.
+        name: String,
+        /// Solutions returned.
+        solutions: usize,
+        /// SGs given.
+        sgs: usize,
+    },
+}
+
 /// A [`Scorer`] that scores with another scorer and, on scheduled calls, also recreates every
 /// candidate SG with `labeller` and records the SG's features and achieved improvement.
 ///
 /// The labelling uses its own random stream (seeded from `seed` and the iteration), so the
-/// engine's search follows the wrapped scorer's decisions alone.
+/// engine's search follows the wrapped scorer's decisions alone. A failure of either the
+/// wrapped scorer or the labelling recreate is the scoring call's error ([`LabelError`] for the
+/// labeller), which ends the run. Lend the scorer to the engine (`with_scorer(&mut scorer)`)
+/// and take the labelled SGs afterwards with [`Self::into_data`].
 pub struct LabellingScorer<'a> {
     inner: Box<dyn Scorer + 'a>,
     labeller: Box<dyn Recreate + 'a>,
@@ -68,20 +96,18 @@ pub struct LabellingScorer<'a> {
     signals: PotentialScorer,
     schedule: LabelSchedule,
     seed: u64,
-    sink: Arc<Mutex<LabelledSgs>>,
-    error: Arc<Mutex<Option<String>>>,
+    data: LabelledSgs,
 }
 
 impl<'a> LabellingScorer<'a> {
     /// Labels the SGs of `problem` (whose node graph is `graph`) with `labeller`, scoring with
-    /// `inner`; results accumulate in `sink`.
+    /// `inner`.
     pub fn new(
         inner: Box<dyn Scorer + 'a>,
         labeller: Box<dyn Recreate + 'a>,
         graph: NodeGraph,
         schedule: LabelSchedule,
         seed: u64,
-        sink: Arc<Mutex<LabelledSgs>>,
     ) -> Self {
         Self {
             inner,
@@ -90,15 +116,18 @@ impl<'a> LabellingScorer<'a> {
             signals: PotentialScorer::default(),
             schedule,
             seed,
-            sink,
-            error: Arc::new(Mutex::new(None)),
+            data: LabelledSgs::default(),
         }
     }
 
-    /// Where a failure of the labelling recreate is reported (the scorer cannot return one;
-    /// it stops labelling after the first).
-    pub fn error_slot(&self) -> Arc<Mutex<Option<String>>> {
-        self.error.clone()
+    /// The SGs labelled so far.
+    pub fn data(&self) -> &LabelledSgs {
+        &self.data
+    }
+
+    /// The SGs labelled, once the run is over.
+    pub fn into_data(self) -> LabelledSgs {
+        self.data
     }
 
     fn label(
@@ -109,28 +138,27 @@ impl<'a> LabellingScorer<'a> {
         context: ScoreContext,
         features: Vec<f32>,
         inner_scores: &[f64],
-    ) {
+    ) -> Result<(), LabelError> {
         let batch: Vec<SubProblem> = subgraphs
             .iter()
             .map(|g| SubProblem::new(problem, state, g))
             .collect();
         let mut rng = SolverRng::seed_from_u64(self.seed ^ context.iteration.wrapping_mul(0x9e37));
-        let solutions = match self.labeller.recreate(&batch, None, &mut rng) {
-            Ok(s) if s.len() == batch.len() => s,
-            Ok(s) => {
-                *self.error.lock().unwrap_or_else(|e| e.into_inner()) = Some(format!(
-                    "labeller returned {} solutions for {} SGs",
-                    s.len(),
-                    batch.len()
-                ));
-                return;
-            }
-            Err(e) => {
-                *self.error.lock().unwrap_or_else(|e| e.into_inner()) = Some(e.to_string());
-                return;
-            }
-        };
-        let mut sink = self.sink.lock().unwrap_or_else(|e| e.into_inner());
+        let solutions = self
+            .labeller
+            .recreate(&batch, None, &mut rng)
+            .map_err(|source| LabelError::Recreate {
+                name: self.labeller.name().to_string(),
+                source,
+            })?;
+        if solutions.len() != batch.len() {
+            return Err(LabelError::Count {
+                name: self.labeller.name().to_string(),
+                solutions: solutions.len(),
+                sgs: batch.len(),
+            });
+        }
+        let sink = &mut self.data;
         let group = sink.groups as i64;
         sink.groups += 1;
         let per_customer = state.cost() / problem.instance().num_customers().max(1) as f64;
@@ -155,6 +183,7 @@ impl<'a> LabellingScorer<'a> {
             sink.inner_score.push(inner_scores[i]);
         }
         debug_assert_eq!(sink.features.len(), sink.gain.len() * SG_FEATURES.len());
+        Ok(())
     }
 }
 
@@ -170,8 +199,8 @@ impl Scorer for LabellingScorer<'_> {
         subgraphs: &[SubGraph],
         context: ScoreContext,
         rng: &mut SolverRng,
-    ) -> Vec<f64> {
-        let scores = self.inner.score(problem, state, subgraphs, context, rng);
+    ) -> Result<Vec<f64>, StrategyError> {
+        let scores = self.inner.score(problem, state, subgraphs, context, rng)?;
         let features = sg_features(
             problem,
             state,
@@ -180,18 +209,13 @@ impl Scorer for LabellingScorer<'_> {
             &self.graph,
             &mut self.signals,
         );
-        let done = self.sink.lock().unwrap_or_else(|e| e.into_inner()).groups;
-        let failed = self
-            .error
-            .lock()
-            .unwrap_or_else(|e| e.into_inner())
-            .is_some();
-        if !failed
-            && done < self.schedule.max_groups
+        // Scores of another count are the engine's to report (a broken contract); unlabelled.
+        if scores.len() == subgraphs.len()
+            && self.data.groups < self.schedule.max_groups
             && context.iteration.is_multiple_of(self.schedule.every.max(1))
         {
-            self.label(problem, state, subgraphs, context, features, &scores);
+            self.label(problem, state, subgraphs, context, features, &scores)?;
         }
-        scores
+        Ok(scores)
     }
 }

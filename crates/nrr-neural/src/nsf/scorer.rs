@@ -3,9 +3,11 @@
 use super::features::{NodeGraph, sg_features, sg_members};
 use super::model::NsfModel;
 use crate::error::NeuralError;
-use nrr_core::{Problem, ScoreContext, Scorer, SolverRng, SubGraph, WorkingSolution};
 use nrr_core::params::{Check, ParamError, Params};
-use nrr_heuristics::{PotentialParams, PotentialScorer};
+use nrr_core::{
+    Problem, ScoreContext, Scorer, SolverRng, StrategyError, SubGraph, WorkingSolution,
+};
+use nrr_heuristics::PotentialScorer;
 use serde::{Deserialize, Serialize};
 use ort::value::Tensor;
 use rand::Rng;
@@ -30,8 +32,6 @@ pub struct NsfStats {
     pub encode_time: Duration,
     /// Time spent on SG features and the head.
     pub head_time: Duration,
-    /// Calls answered by the potential scorer instead (no coordinates, or a failed inference).
-    pub fallbacks: u64,
 }
 
 /// Scores SGs with a trained neural scoring function ([`NsfModel`]).
@@ -41,18 +41,18 @@ pub struct NsfStats {
 /// coordinates, demands and capacity). Every call then computes the SGs' meta features and
 /// runs the SG head once on the padded batch of all SGs.
 ///
-/// On an instance without coordinates, or if inference fails, the call is answered by the
-/// [`PotentialScorer`] (without noise) and counted in [`NsfStats::fallbacks`]; the first error
-/// is kept ([`NsfScorer::first_error`]).
+/// On an instance without coordinates, or if inference fails or gives a non-finite score, the
+/// call returns the [`NeuralError`] (and the run ends with it). To answer such calls with
+/// another scorer instead, wrap it in a [`FallbackScorer`](nrr_core::FallbackScorer), e.g.
+/// `FallbackScorer::new(nsf, PotentialScorer::default())` (`kind = "fallback"` in a
+/// configuration).
 pub struct NsfScorer {
     model: NsfModel,
     signals: PotentialScorer,
-    fallback: PotentialScorer,
     cache: Option<Cached>,
     use_cache: bool,
     exploration: f64,
     stats: NsfStats,
-    first_error: Option<String>,
 }
 
 impl std::fmt::Debug for NsfScorer {
@@ -104,15 +104,10 @@ impl NsfScorer {
         Ok(Self {
             model,
             signals: PotentialScorer::default(),
-            fallback: PotentialScorer::new(PotentialParams {
-                noise: 0.0,
-                ..PotentialParams::default()
-            })?,
             cache: None,
             use_cache: true,
             exploration: params.exploration,
             stats: NsfStats::default(),
-            first_error: None,
         })
     }
 
@@ -126,11 +121,6 @@ impl NsfScorer {
     /// Call counts and time spent.
     pub fn stats(&self) -> NsfStats {
         self.stats
-    }
-
-    /// The first error met (then answered by the fallback), if any.
-    pub fn first_error(&self) -> Option<&str> {
-        self.first_error.as_deref()
     }
 
     /// The loaded model.
@@ -205,7 +195,11 @@ impl NsfScorer {
         );
         self.stats.heads += 1;
         self.stats.head_time += t.elapsed();
-        Ok(result?.into_iter().map(f64::from).collect())
+        let scores: Vec<f64> = result?.into_iter().map(f64::from).collect();
+        if scores.iter().any(|s| !s.is_finite()) {
+            return Err(ort::Error::new("the NSF head returned a non-finite score").into());
+        }
+        Ok(scores)
     }
 }
 
@@ -221,33 +215,20 @@ impl Scorer for NsfScorer {
         subgraphs: &[SubGraph],
         context: ScoreContext,
         rng: &mut SolverRng,
-    ) -> Vec<f64> {
+    ) -> Result<Vec<f64>, StrategyError> {
         if subgraphs.is_empty() {
-            return Vec::new();
+            return Ok(Vec::new());
         }
-        match self.try_score(problem, state, subgraphs, context) {
-            Ok(mut scores) if scores.iter().all(|s| s.is_finite()) => {
-                if self.exploration > 0.0 {
-                    let n = scores.len() as f64;
-                    let mean = scores.iter().sum::<f64>() / n;
-                    let var = scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n;
-                    let amplitude = self.exploration * var.sqrt();
-                    for s in &mut scores {
-                        *s += amplitude * rng.random::<f64>();
-                    }
-                }
-                scores
-            }
-            outcome => {
-                if self.first_error.is_none() {
-                    self.first_error = Some(match outcome {
-                        Err(e) => e.to_string(),
-                        Ok(_) => "the SG head returned a non-finite score".into(),
-                    });
-                }
-                self.stats.fallbacks += 1;
-                self.fallback.score(problem, state, subgraphs, context, rng)
+        let mut scores = self.try_score(problem, state, subgraphs, context)?;
+        if self.exploration > 0.0 {
+            let n = scores.len() as f64;
+            let mean = scores.iter().sum::<f64>() / n;
+            let var = scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n;
+            let amplitude = self.exploration * var.sqrt();
+            for s in &mut scores {
+                *s += amplitude * rng.random::<f64>();
             }
         }
+        Ok(scores)
     }
 }
