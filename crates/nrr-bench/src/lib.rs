@@ -2,10 +2,12 @@
 //!
 //! - [`paper_budget`] / [`Budget`]: the time budget per instance size (60 / 120 / 240 / 480 s);
 //! - [`ausc`] and [`ausc_exact`]: the area under the search curve with the 1.1 × savings cap;
+//! - [`RunSummary`]: one run as `nrr solve --json` prints it, with its [`Provenance`] (build,
+//!   machine, [`config_hash`]);
 //! - [`RunRecord`]: one run as a JSON line of `RESULTS_DIR/runs.jsonl`, with [`pending`]
 //!   deciding which runs of a protocol are still to do (resuming);
 //! - [`Solver`]: one run as a child `nrr solve` process, with its peak memory
-//!   ([`run_child`]);
+//!   ([`run_child`]) and its solution kept and checked;
 //! - [`summarise`] and [`markdown`]: mean ± std over seeds per method and data set (the paper's
 //!   Table 1 and Table 2) and a per-instance table;
 //! - [`solution_svg`], [`trajectories_svg`], [`gaps_svg`]: pictures.
@@ -20,6 +22,7 @@ mod plot;
 mod process;
 mod record;
 mod run;
+mod run_summary;
 mod shard;
 mod summary;
 
@@ -29,11 +32,12 @@ pub use error::BenchError;
 pub use plot::{gaps_svg, solution_svg, trajectories_svg};
 pub use process::{ChildOutcome, SAMPLE_EVERY, run_child};
 pub use record::{
-    BenchInstance, Job, JsonLines, RUNS_FILE, RunKey, RunRecord, SAVINGS_FILE, SUMMARY_JSON,
-    SUMMARY_MD, SavingsRef, all_jobs, append_jsonl, dataset_name, first_per_key, instance_name,
-    parse_trajectory_csv, pending, read_jsonl,
+    BenchInstance, Job, JsonLines, Method, RUNS_FILE, RunKey, RunRecord, SAVINGS_FILE,
+    SOLUTIONS_DIR, SUMMARY_JSON, SUMMARY_MD, SavingsRef, all_jobs, append_jsonl, dataset_name,
+    first_per_key, instance_name, parse_trajectory_csv, pending, read_jsonl,
 };
-pub use run::{SolveJson, Solver, grace, make_record};
+pub use run::{Solver, grace, make_record};
+pub use run_summary::{CONFIG_HASH_DIGITS, Provenance, RunSummary, config_hash, cpu_model};
 pub use shard::Shard;
 pub use summary::{
     GroupStats, InstanceMethodStats, InstanceStats, MeanStd, Summary, markdown, summarise,
@@ -77,6 +81,9 @@ pub(crate) mod test_support {
             peak_rss_kib: None,
             maxrss_kib: None,
             config: None,
+            provenance: None,
+            solution_file: None,
+            validated: false,
             trajectory: vec![],
         }
     }

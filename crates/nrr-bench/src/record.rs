@@ -2,6 +2,7 @@
 //! (`RESULTS_DIR/savings.jsonl`) and the resume logic.
 
 use crate::error::BenchError;
+use crate::run_summary::{Provenance, config_hash};
 use nrr_core::TrajectoryPoint;
 use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
@@ -17,6 +18,8 @@ pub const SAVINGS_FILE: &str = "savings.jsonl";
 pub const SUMMARY_MD: &str = "summary.md";
 /// The JSON summary inside a results directory.
 pub const SUMMARY_JSON: &str = "summary.json";
+/// The folder of the runs' solutions inside a results directory ([`Job::solution_path`]).
+pub const SOLUTIONS_DIR: &str = "solutions";
 
 /// One finished run of one method on one instance with one seed and budget.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -80,6 +83,19 @@ pub struct RunRecord {
     /// method's preset and the extra arguments); absent in older records.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub config: Option<serde_json::Value>,
+    /// The build, machine and configuration hash that `nrr solve --json` reported (flat in
+    /// the JSON line: `version`, `commit`, `threads`, `cpu`, `config_hash`); absent in older
+    /// records.
+    #[serde(flatten)]
+    pub provenance: Option<Provenance>,
+    /// The run's best solution as a CVRPLIB `.sol`, relative to the results folder
+    /// ([`Job::solution_path`]); absent in older records.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solution_file: Option<PathBuf>,
+    /// Whether the solution file was read back and found feasible for the instance, at the
+    /// reported cost, before the run was recorded; `false` in older records.
+    #[serde(default)]
+    pub validated: bool,
     /// The best cost each time it improved: seconds since the engine started, plus
     /// [`RunRecord::setup_s`].
     pub trajectory: Vec<TrajectoryPoint>,
@@ -203,13 +219,35 @@ pub fn dataset_name(path: &Path) -> String {
         .map_or_else(|| "-".to_string(), |s| s.to_string_lossy().into_owned())
 }
 
+/// A method of a benchmark: the label its runs are recorded under and what the child runs.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Method {
+    /// The label in records and summaries: a preset's name, or a configuration file's stem.
+    pub label: String,
+    /// The configuration file the child reads (`nrr solve --config FILE`, an absolute path);
+    /// `None` for a preset (`nrr solve --method LABEL`).
+    pub config_file: Option<PathBuf>,
+}
+
+impl Method {
+    /// The preset `name`.
+    pub fn preset(name: &str) -> Self {
+        Self {
+            label: name.to_string(),
+            config_file: None,
+        }
+    }
+}
+
 /// One run to do.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Job {
     /// The instance.
     pub instance: BenchInstance,
-    /// Method name.
+    /// Method label ([`Method::label`]).
     pub method: String,
+    /// The method's configuration file ([`Method::config_file`]).
+    pub config_file: Option<PathBuf>,
     /// Seed.
     pub seed: u64,
     /// Budget in seconds.
@@ -230,6 +268,23 @@ impl Job {
         )
         .with_solve_args(&self.solve_args)
     }
+
+    /// Where the run's best solution is kept, relative to the results folder:
+    /// `solutions/DATASET/INSTANCE.METHOD.sSEED.BUDGETms.sol`, with the first 8 hex digits of
+    /// the hash of the extra solve arguments before `.sol` when there are any. One file per
+    /// run key, so a redone run overwrites its own file only.
+    pub fn solution_path(&self) -> PathBuf {
+        let key = self.key();
+        let args = if self.solve_args.is_empty() {
+            String::new()
+        } else {
+            format!(".{}", &config_hash(&self.solve_args.join("\u{0}"))[..8])
+        };
+        Path::new(SOLUTIONS_DIR).join(&key.dataset).join(format!(
+            "{}.{}.s{}.{}ms{args}.sol",
+            key.instance, key.method, key.seed, key.budget_ms
+        ))
+    }
 }
 
 /// Every run of the protocol, instance by instance, then seed by seed, then method by method
@@ -237,7 +292,7 @@ impl Job {
 /// instance its budget; every run gets the extra `solve_args`.
 pub fn all_jobs(
     instances: &[BenchInstance],
-    methods: &[String],
+    methods: &[Method],
     seeds: &[u64],
     budget_s: impl Fn(&BenchInstance) -> f64,
     solve_args: &[String],
@@ -249,7 +304,8 @@ pub fn all_jobs(
             for method in methods {
                 jobs.push(Job {
                     instance: instance.clone(),
-                    method: method.clone(),
+                    method: method.label.clone(),
+                    config_file: method.config_file.clone(),
                     seed,
                     budget_s: budget,
                     solve_args: solve_args.to_vec(),
@@ -390,7 +446,7 @@ mod tests {
     #[test]
     fn resume_plans_only_missing_runs() {
         let instances = [instance("a", 100), instance("b", 900)];
-        let methods = ["savings".to_string(), "rr".to_string()];
+        let methods = [Method::preset("savings"), Method::preset("rr")];
         let jobs = all_jobs(
             &instances,
             &methods,
@@ -464,7 +520,7 @@ mod tests {
     #[test]
     fn other_solve_args_make_other_runs() {
         let instances = [instance("a", 100)];
-        let methods = ["rr".to_string()];
+        let methods = [Method::preset("rr")];
         let random = ["--scorer".to_string(), "random".to_string()];
         let plain = all_jobs(&instances, &methods, &[1], |_| 5.0, &[]);
         let with_random = all_jobs(&instances, &methods, &[1], |_| 5.0, &random);
@@ -489,6 +545,58 @@ mod tests {
         json.as_object_mut().unwrap().remove("solve_args");
         let old: RunRecord = serde_json::from_value(json).unwrap();
         assert!(old.solve_args.is_empty());
+    }
+
+    #[test]
+    fn records_from_before_provenance_and_solutions_still_load() {
+        let mut json = serde_json::to_value(record("X", "a", "rr", 1, 5.0, 10.0)).unwrap();
+        let fields = json.as_object_mut().unwrap();
+        fields.remove("validated");
+        assert!(!fields.contains_key("solution_file") && !fields.contains_key("commit"));
+        let old: RunRecord = serde_json::from_value(json).unwrap();
+        assert_eq!(
+            (old.provenance, old.solution_file, old.validated),
+            (None, None, false)
+        );
+    }
+
+    #[test]
+    fn provenance_and_solution_round_trip_flat() {
+        let mut r = record("X", "a", "rr", 1, 5.0, 10.0);
+        r.provenance = Some(Provenance {
+            version: "0.1.0".into(),
+            commit: "abc".into(),
+            threads: 2,
+            cpu: "cpu".into(),
+            config_hash: "0123456789abcdef".into(),
+        });
+        r.solution_file = Some("solutions/X/a.rr.s1.5000ms.sol".into());
+        r.validated = true;
+        let json = serde_json::to_value(&r).unwrap();
+        assert_eq!((&json["commit"], &json["threads"]), (&"abc".into(), &2.into()));
+        assert_eq!(serde_json::from_value::<RunRecord>(json).unwrap(), r);
+    }
+
+    #[test]
+    fn every_run_key_has_its_own_solution_file() {
+        let instances = [instance("a", 100)];
+        let methods = [Method::preset("rr"), Method::preset("savings")];
+        let random = ["--scorer".to_string(), "random".to_string()];
+        let mut jobs = all_jobs(&instances, &methods, &[1, 2], |_| 5.0, &[]);
+        jobs.extend(all_jobs(&instances, &methods, &[1], |_| 6.0, &[]));
+        jobs.extend(all_jobs(&instances, &methods, &[1], |_| 5.0, &random));
+        let mut other = jobs[0].clone();
+        other.instance.dataset = "Y".into();
+        jobs.push(other);
+        let paths: HashSet<PathBuf> = jobs.iter().map(Job::solution_path).collect();
+        assert_eq!(paths.len(), jobs.len(), "{paths:?}");
+        assert_eq!(
+            jobs[0].solution_path(),
+            Path::new("solutions/X/a.rr.s1.5000ms.sol")
+        );
+        let with_args = jobs[6].solution_path();
+        assert!(with_args.starts_with("solutions/X"), "{with_args:?}");
+        assert_eq!(with_args, jobs[6].clone().solution_path(), "deterministic");
     }
 
     #[test]

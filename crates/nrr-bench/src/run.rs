@@ -1,51 +1,18 @@
 //! One benchmark run as a child process of the `nrr` binary: the command line, reading back
-//! its JSON summary and trajectory, and turning them into a [`RunRecord`].
+//! its JSON summary, trajectory and solution (checked against the instance), and turning them
+//! into a [`RunRecord`].
 
 use crate::ausc::{PAPER_GRID_STEP, ausc, ausc_exact};
 use crate::error::BenchError;
 use crate::process::{ChildOutcome, run_child};
 use crate::record::{BenchInstance, Job, RunRecord, SavingsRef, parse_trajectory_csv};
+use crate::run_summary::RunSummary;
 use nrr_core::TrajectoryPoint;
-use serde::Deserialize;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::Arc;
 use std::sync::atomic::AtomicBool;
 use std::time::Duration;
-
-/// The fields of `nrr solve --json` that the benchmark reads.
-#[derive(Debug, Clone, PartialEq, Deserialize)]
-pub struct SolveJson {
-    /// Number of customers.
-    pub customers: usize,
-    /// Method name.
-    pub method: String,
-    /// Seed.
-    pub seed: u64,
-    /// Final cost.
-    pub cost: f64,
-    /// Number of routes.
-    pub routes: usize,
-    /// Iterations of the loop.
-    pub iterations: u64,
-    /// Seconds of the engine run.
-    pub seconds: f64,
-    /// Best known cost, if `nrr solve` found one.
-    pub bks: Option<f64>,
-    /// Whether Ctrl-C stopped the run.
-    pub interrupted: bool,
-    /// Seconds from the start of `nrr solve` to the start of its engine (reading the file,
-    /// neighbour lists), if the binary reports it; 0 otherwise, and the trajectory keeps the
-    /// engine's clock.
-    #[serde(default)]
-    pub setup_seconds: f64,
-    /// The process's own peak resident memory in KiB (`VmHWM` at its end), if reported.
-    #[serde(default)]
-    pub peak_rss_kib: Option<u64>,
-    /// The effective configuration, if the binary reports it.
-    #[serde(default)]
-    pub config: Option<serde_json::Value>,
-}
 
 /// Extra seconds a child may run past its budget before it is killed: the larger of 60 s and
 /// the budget itself (the budget is checked between iterations, so one long iteration may
@@ -78,18 +45,22 @@ impl Solver {
         self
     }
 
-    /// The command line of one run: `solve FILE --method M --seed S --time T --json
-    /// --trajectory TRAJECTORY`.
-    pub fn solve_command(&self, job: &Job, trajectory: &Path) -> Command {
+    /// The command line of one run: `solve FILE (--method M | --config FILE) --seed S --time T
+    /// --json --trajectory TRAJECTORY --out SOLUTION`, then the job's extra arguments.
+    pub fn solve_command(&self, job: &Job, trajectory: &Path, solution: &Path) -> Command {
         let mut c = Command::new(&self.exe);
-        c.arg("solve")
-            .arg(&job.instance.path)
-            .args(["--method", &job.method])
-            .args(["--seed", &job.seed.to_string()])
+        c.arg("solve").arg(&job.instance.path);
+        match &job.config_file {
+            Some(file) => c.arg("--config").arg(file),
+            None => c.args(["--method", &job.method]),
+        };
+        c.args(["--seed", &job.seed.to_string()])
             .args(["--time", &job.budget_s.to_string()])
             .arg("--json")
             .arg("--trajectory")
             .arg(trajectory)
+            .arg("--out")
+            .arg(solution)
             .args(&job.solve_args);
         c
     }
@@ -98,7 +69,7 @@ impl Solver {
         &self,
         command: Command,
         limit: Duration,
-    ) -> Result<(SolveJson, ChildOutcome), BenchError> {
+    ) -> Result<(RunSummary, ChildOutcome), BenchError> {
         let what = format!("{command:?}");
         let outcome = run_child(command, limit, self.cancel.as_deref())?;
         if !outcome.success() {
@@ -109,7 +80,7 @@ impl Solver {
                 stderr.trim()
             )));
         }
-        let json: SolveJson = serde_json::from_slice(&outcome.stdout).map_err(|e| {
+        let json: RunSummary = serde_json::from_slice(&outcome.stdout).map_err(|e| {
             BenchError::Process(format!(
                 "{what} printed no JSON summary ({e}): {:?}",
                 String::from_utf8_lossy(&outcome.stdout)
@@ -121,30 +92,50 @@ impl Solver {
         Ok((json, outcome))
     }
 
-    /// Runs one job, writing its trajectory to a file in `tmp_dir` (removed afterwards), and
-    /// returns its record. `savings_cost` is the instance's savings cost (the AUSC cap base).
+    /// Runs one job and returns its record. Its trajectory goes to a file in `tmp_dir`
+    /// (removed afterwards), its best solution to [`Job::solution_path`] in `results_dir`,
+    /// which is read back and checked (feasible for the instance, at the reported cost)
+    /// before the record is made; a solution that fails the check is an error. `savings_cost`
+    /// is the instance's savings cost (the AUSC cap base).
     pub fn run(
         &self,
         job: &Job,
         savings_cost: f64,
         tmp_dir: &Path,
+        results_dir: &Path,
     ) -> Result<RunRecord, BenchError> {
         let key = job.key();
         let trajectory = tmp_dir.join(format!(
             "{}--{}--{}--s{}--{}ms.csv",
             key.dataset, key.instance, key.method, key.seed, key.budget_ms
         ));
-        let command = self.solve_command(job, &trajectory);
+        let relative = job.solution_path();
+        let solution = results_dir.join(&relative);
+        if let Some(dir) = solution.parent() {
+            std::fs::create_dir_all(dir).map_err(|e| BenchError::io(dir, e))?;
+        }
+        let command = self.solve_command(job, &trajectory, &solution);
         let result = self.run_json(
             command,
             Duration::from_secs_f64(job.budget_s) + grace(job.budget_s),
         );
         let text = std::fs::read_to_string(&trajectory);
         let _ = std::fs::remove_file(&trajectory);
-        let (json, outcome) = result?;
+        let (json, outcome) = match result {
+            Ok(done) => done,
+            Err(e) => {
+                // Not recorded: no solution file is left without its record.
+                let _ = std::fs::remove_file(&solution);
+                return Err(e);
+            }
+        };
         let text = text.map_err(|e| BenchError::io(&trajectory, e))?;
         let points = parse_trajectory_csv(&text, &trajectory)?;
-        Ok(make_record(job, &json, &points, savings_cost, &outcome))
+        check_solution(&job.instance.path, &solution, json.cost)?;
+        let mut record = make_record(job, &json, &points, savings_cost, &outcome);
+        record.solution_file = Some(relative);
+        record.validated = true;
+        Ok(record)
     }
 
     /// Runs the savings construction on `instance` once (seed 1) for its cost.
@@ -164,12 +155,38 @@ impl Solver {
     }
 }
 
+/// Checks the `.sol` file `solution` against the instance file `instance`: every customer
+/// visited once within the capacity, and the cost recomputed from its routes equal to `cost`
+/// (to a relative 1e-9, for instances with real-valued distances).
+fn check_solution(instance: &Path, solution: &Path, cost: f64) -> Result<(), BenchError> {
+    let inst = nrr_data::read_vrp(instance)?;
+    let sol = nrr_data::read_sol(solution)?;
+    let invalid = |what: String| {
+        BenchError::Invalid(format!(
+            "the solution {} of {}: {what}",
+            solution.display(),
+            instance.display()
+        ))
+    };
+    sol.solution
+        .validate(&inst)
+        .map_err(|e| invalid(format!("not feasible: {e}")))?;
+    let recomputed = sol.solution.cost(&inst);
+    if (recomputed - cost).abs() > 1e-9 * cost.abs().max(1.0) {
+        return Err(invalid(format!(
+            "its routes cost {recomputed}, the run reported {cost}"
+        )));
+    }
+    Ok(())
+}
+
 /// Builds the record of a finished run: the trajectory shifted by the reported setup time (so
-/// that its clock starts with `nrr solve`, like the budget, when the binary reports it), the
-/// AUSC in both conventions, the gap to the BKS and the child's usage.
+/// that its clock starts with `nrr solve`, like the budget), the AUSC in both conventions, the
+/// gap to the BKS, the child's usage and its provenance. The solution fields are left empty
+/// ([`Solver::run`] sets them once the solution is checked).
 pub fn make_record(
     job: &Job,
-    json: &SolveJson,
+    json: &RunSummary,
     points: &[TrajectoryPoint],
     savings_cost: f64,
     outcome: &ChildOutcome,
@@ -206,7 +223,10 @@ pub fn make_record(
         iterations: json.iterations,
         peak_rss_kib: json.peak_rss_kib.max(outcome.peak_rss_kib),
         maxrss_kib: outcome.maxrss_kib,
-        config: json.config.clone(),
+        config: Some(json.config.clone()),
+        provenance: Some(json.provenance.clone()),
+        solution_file: None,
+        validated: false,
         trajectory,
     }
 }
@@ -226,15 +246,18 @@ mod tests {
                 bks: Some(90.0),
             },
             method: "rr".into(),
+            config_file: None,
             seed: 3,
             budget_s: 2.0,
             solve_args: vec!["--scorer".into(), "random".into()],
         };
-        let json: SolveJson = serde_json::from_str(
+        let json: RunSummary = serde_json::from_str(
             r#"{"instance":"a","customers":10,"method":"rr","seed":3,"cost":99.0,"routes":2,
                 "initial_cost":110.0,"iterations":7,"seconds":1.9,"iterations_per_second":3.7,
-                "bks":90.0,"gap_percent":10.0,"interrupted":false,"solution_file":null,
-                "setup_seconds":0.5}"#,
+                "bks":90.0,"gap_percent":10.0,"interrupted":false,"score_seconds":0.1,
+                "solution_file":null,"setup_seconds":0.5,"peak_rss_kib":null,
+                "version":"0.1.0","commit":"abc","threads":4,"cpu":"some cpu",
+                "config_hash":"0123456789abcdef","config":{"init":{}}}"#,
         )
         .unwrap();
         let points = [
@@ -272,5 +295,26 @@ mod tests {
             (7, Some(4096), 2.1)
         );
         assert_eq!(r.key(), job.key());
+        let provenance = r.provenance.as_ref().unwrap();
+        assert_eq!((provenance.threads, provenance.commit.as_str()), (4, "abc"));
+        assert_eq!(r.config, Some(serde_json::json!({"init": {}})));
+        assert_eq!((r.solution_file.as_ref(), r.validated), (None, false));
+    }
+
+    #[test]
+    fn a_solution_is_checked_against_its_instance_and_cost() {
+        let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data");
+        let vrp = data.join("A-n32-k5.vrp");
+        check_solution(&vrp, &data.join("A-n32-k5.sol"), 784.0).unwrap();
+        let e = check_solution(&vrp, &data.join("A-n32-k5.sol"), 790.0).unwrap_err();
+        assert!(e.to_string().contains("cost 784, the run reported 790"), "{e}");
+        let dir = tempfile::tempdir().unwrap();
+        let short = dir.path().join("short.sol");
+        std::fs::write(&short, "Route #1: 1 2 3\nCost 10\n").unwrap();
+        let e = check_solution(&vrp, &short, 10.0).unwrap_err().to_string();
+        assert!(e.contains("short.sol") && e.contains("not feasible"), "{e}");
+        let missing = dir.path().join("missing.sol");
+        let e = check_solution(&vrp, &missing, 10.0).unwrap_err().to_string();
+        assert!(e.contains("missing.sol"), "{e}");
     }
 }

@@ -1,10 +1,13 @@
 //! `nrr bench`: the paper's evaluation protocol over instances × methods × seeds, each run a
-//! child `nrr solve` process, resumable, with a Markdown and JSON summary.
+//! child `nrr solve` process, resumable, with a Markdown and JSON summary and every run's
+//! solution kept and checked.
 
+use crate::run_spec::{ConfigArgs, RunSpec, Source, StopRule};
 use anyhow::{Context, bail};
+use clap::Parser as _;
 use indicatif::{ProgressBar, ProgressStyle};
 use nrr_bench::{
-    BenchInstance, Budget, Job, RUNS_FILE, RunKey, RunRecord, SAVINGS_FILE, SUMMARY_JSON,
+    BenchInstance, Budget, Job, Method, RUNS_FILE, RunKey, RunRecord, SAVINGS_FILE, SUMMARY_JSON,
     SUMMARY_MD, SavingsRef, Solver, all_jobs, append_jsonl, first_per_key, markdown, pending,
     read_jsonl, summarise,
 };
@@ -27,7 +30,9 @@ pub struct Args {
     #[arg(long, value_name = "N")]
     max_n: Option<usize>,
     /// Methods, comma-separated: presets as `nrr solve --method` takes them (`nrr config
-    /// list`); `-- --set KEY=VALUE` changes them.
+    /// list`) and configuration files as `nrr solve --config` takes them (an item ending in
+    /// `.toml` or naming an existing file; its runs are labelled with the file's stem);
+    /// `-- --set KEY=VALUE` changes them all.
     #[arg(
         long,
         value_delimiter = ',',
@@ -56,27 +61,46 @@ pub struct Args {
     /// Runs at the same time (1 keeps the timings clean: each run has the machine).
     #[arg(long, default_value_t = 1)]
     jobs: usize,
-    /// Extra arguments for every `nrr solve` run, after `--` (e.g. `-- --scorer random`). They
-    /// are part of each run's key and record: the same method with other arguments is another
-    /// run, so several configurations can share one results folder.
+    /// Extra arguments for every `nrr solve` run, after `--`: the configuration flags
+    /// (`--set`, `--scorer` and the other shorthands, `--backend`, `--ort-lib`) and
+    /// `--iterations`, e.g. `-- --scorer random`. They are part of each run's key and record:
+    /// the same method with other arguments is another run, so several configurations can
+    /// share one results folder.
     #[arg(last = true, value_name = "SOLVE_ARGS")]
     solve_args: Vec<String>,
 }
 
-/// Checks a method name against the presets, so that a typo fails before any run starts.
-fn check_method(method: &str) -> anyhow::Result<()> {
-    method
-        .parse::<nrr_config::Preset>()
-        .map(drop)
-        .map_err(|e| anyhow::anyhow!("--methods: {e}"))
+/// The extra `nrr solve` arguments of `nrr bench` (after `--`), parsed as `nrr solve` parses
+/// them.
+#[derive(clap::Parser, Debug)]
+#[command(name = "nrr bench ... --", no_binary_name = true)]
+struct SolveExtras {
+    #[command(flatten)]
+    config: ConfigArgs,
+    /// Stop after this many iterations as well.
+    #[arg(long)]
+    iterations: Option<u64>,
+}
+
+/// The methods of a benchmark, each resolved before any run starts.
+struct Methods {
+    /// What the children run, in `--methods` order.
+    list: Vec<Method>,
+    /// The labels of the methods that only construct (they end as soon as they have a
+    /// solution, whatever the budget).
+    construction: HashSet<String>,
+}
+
+impl Methods {
+    /// The labels, in order.
+    fn labels(&self) -> Vec<String> {
+        self.list.iter().map(|m| m.label.clone()).collect()
+    }
 }
 
 fn check_args(args: &Args) -> anyhow::Result<()> {
     if args.methods.is_empty() || args.methods.iter().any(|m| m.trim().is_empty()) {
         bail!("--methods needs at least one method name (and no empty ones)");
-    }
-    for m in &args.methods {
-        check_method(m)?;
     }
     if args.seeds.is_empty() {
         bail!("--seeds needs at least one seed");
@@ -85,6 +109,60 @@ fn check_args(args: &Args) -> anyhow::Result<()> {
         bail!("--jobs must be at least 1");
     }
     Ok(())
+}
+
+/// Resolves every method of `--methods` with the extra solve arguments as its first run will
+/// ([`RunSpec::resolve`], the time budget left to each run), so that an unknown method, a bad
+/// file or a bad key fails before anything runs; two methods with the same label are an error.
+fn resolve_methods(args: &Args) -> anyhow::Result<Methods> {
+    let extras = SolveExtras::try_parse_from(&args.solve_args).map_err(|e| {
+        anyhow::anyhow!(
+            "the nrr solve arguments after --: {}",
+            e.to_string().trim_start_matches("error: ").trim_end()
+        )
+    })?;
+    if extras.config.names_a_method() {
+        bail!(
+            "--method and --config do not go after --: list presets and configuration files in \
+             --methods"
+        );
+    }
+    let stop = StopRule {
+        time: None,
+        iterations: extras.iterations,
+    };
+    let mut methods = Methods {
+        list: Vec::new(),
+        construction: HashSet::new(),
+    };
+    let mut items: HashMap<String, String> = HashMap::new();
+    for item in dedup(&args.methods) {
+        let source = Source::parse_item(&item).context("--methods")?;
+        let spec = RunSpec::resolve(&extras.config.with_source(source), stop, args.seeds[0])
+            .with_context(|| format!("--methods {item}"))?;
+        if let Some(other) = items.insert(spec.name.clone(), item.clone()) {
+            bail!(
+                "--methods {other} and {item} are both labelled {}: runs are recorded by label, \
+                 so rename one of the files",
+                spec.name
+            );
+        }
+        let config_file = match &spec.source {
+            Source::Preset(_) => None,
+            Source::File(path) => Some(
+                std::fs::canonicalize(path)
+                    .with_context(|| format!("--methods {item}: {}", path.display()))?,
+            ),
+        };
+        if spec.config.is_construction() {
+            methods.construction.insert(spec.name.clone());
+        }
+        methods.list.push(Method {
+            label: spec.name,
+            config_file,
+        });
+    }
+    Ok(methods)
 }
 
 fn dedup<T: Clone + Eq + std::hash::Hash>(items: &[T]) -> Vec<T> {
@@ -218,13 +296,9 @@ fn savings_costs(
 }
 
 /// Expected milliseconds of a job for the progress bar: its budget, except for construction
-/// methods, which stop as soon as they have a solution.
-fn expected_ms(job: &Job) -> u64 {
-    let construction = job
-        .method
-        .parse::<nrr_config::Preset>()
-        .is_ok_and(|m| m.config().is_construction());
-    if construction {
+/// methods (labels in `construction`), which stop as soon as they have a solution.
+fn expected_ms(job: &Job, construction: &HashSet<String>) -> u64 {
+    if construction.contains(&job.method) {
         100
     } else {
         (job.budget_s * 1000.0) as u64
@@ -260,6 +334,7 @@ type Outcome = (Vec<RunRecord>, Vec<(Job, String)>);
 fn run_jobs(
     solver: &Solver,
     todo: &[Job],
+    construction: &HashSet<String>,
     savings: &HashMap<(String, String), f64>,
     out: &Path,
     workers: usize,
@@ -270,7 +345,7 @@ fn run_jobs(
         .prefix(".runs-")
         .tempdir_in(out)
         .with_context(|| format!("creating a temporary folder in {}", out.display()))?;
-    let total_ms: u64 = todo.iter().map(expected_ms).sum();
+    let total_ms: u64 = todo.iter().map(|j| expected_ms(j, construction)).sum();
     let bar = ProgressBar::new(total_ms.max(1));
     bar.set_style(bar_style());
     bar.set_message(format!("0/{} runs", todo.len()));
@@ -289,7 +364,7 @@ fn run_jobs(
                     let i = next.fetch_add(1, Ordering::Relaxed);
                     let Some(job) = todo.get(i) else { break };
                     let key = (job.instance.dataset.clone(), job.instance.name.clone());
-                    let result = solver.run(job, savings[&key], tmp);
+                    let result = solver.run(job, savings[&key], tmp, out);
                     if tx.send((i, result)).is_err() {
                         break;
                     }
@@ -318,7 +393,7 @@ fn run_jobs(
                 }
                 Err(_) => {} // interrupted: not recorded, redone on the next run
             }
-            bar.inc(expected_ms(job));
+            bar.inc(expected_ms(job, construction));
             bar.set_message(format!("{}/{} runs", done + 1, todo.len()));
         }
         Ok(())
@@ -354,7 +429,7 @@ fn write_summary(
 /// Runs `nrr bench`.
 pub fn run(args: Args) -> anyhow::Result<()> {
     check_args(&args)?;
-    let methods = dedup(&args.methods);
+    let methods = resolve_methods(&args)?;
     let seeds = dedup(&args.seeds);
     let instances = load_instances(&args)?;
     std::fs::create_dir_all(&args.out)
@@ -394,7 +469,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let budget = args.budget;
     let mut jobs = all_jobs(
         &instances,
-        &methods,
+        &methods.list,
         &seeds,
         |i| budget.seconds(i.n),
         &args.solve_args,
@@ -404,12 +479,16 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("nrr bench: shard {shard}: {} of the runs", jobs.len());
     }
     let todo = pending(&jobs, &records);
-    let expected_s = todo.iter().map(expected_ms).sum::<u64>() as f64 / 1000.0;
+    let expected_s = todo
+        .iter()
+        .map(|j| expected_ms(j, &methods.construction))
+        .sum::<u64>() as f64
+        / 1000.0;
     eprintln!(
         "nrr bench: {} instances × {} methods × {} seeds = {} runs; {} already in {}, {} to run \
          (~{:.0} s of budgets, --jobs {})",
         instances.len(),
-        methods.len(),
+        methods.list.len(),
         seeds.len(),
         jobs.len(),
         jobs.len() - todo.len(),
@@ -432,12 +511,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .cloned()
             .collect();
         let savings = savings_costs(&solver, &used, &args.out.join(SAVINGS_FILE))?;
-        let (new, failed) = run_jobs(&solver, &todo, &savings, &args.out, args.jobs, &stop)?;
+        let (new, failed) = run_jobs(
+            &solver,
+            &todo,
+            &methods.construction,
+            &savings,
+            &args.out,
+            args.jobs,
+            &stop,
+        )?;
         records.extend(new);
         failures = failed;
     }
 
-    let md = write_summary(&args.out, &jobs, &records, &methods)?;
+    let md = write_summary(&args.out, &jobs, &records, &methods.labels())?;
     let tables = md.split("\n## Per instance").next().unwrap_or(&md);
     println!("{}", tables.trim_end());
     println!(

@@ -7,6 +7,7 @@ mod config;
 mod generate;
 mod models;
 mod plot;
+mod run_spec;
 mod sg_data;
 mod signals;
 mod solve;

@@ -1,16 +1,13 @@
 //! `nrr solve`: run one method on one CVRPLIB instance.
 
+use crate::run_spec::{ConfigArgs, RunSpec, StopRule};
 use anyhow::{Context, bail};
 use indicatif::{ProgressBar, ProgressStyle};
-use nrr_config::SolverConfig;
-use nrr_core::{Event, Observer, Problem, RunResult, Stop};
-use serde::Serialize;
+use nrr_bench::RunSummary;
+use nrr_core::{Event, Observer, Problem, RunResult};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
-
-mod config;
-use config::{Chosen, ConfigArgs};
 
 /// Arguments of `nrr solve`.
 #[derive(clap::Args, Debug)]
@@ -39,35 +36,6 @@ pub struct Args {
     json: bool,
 }
 
-/// The machine-readable summary printed with `--json`.
-#[derive(Serialize)]
-struct Summary<'a> {
-    instance: &'a str,
-    customers: usize,
-    /// The preset's name, or `config` for `--config FILE`.
-    method: &'a str,
-    seed: u64,
-    cost: f64,
-    routes: usize,
-    initial_cost: f64,
-    iterations: u64,
-    seconds: f64,
-    iterations_per_second: f64,
-    bks: Option<f64>,
-    gap_percent: Option<f64>,
-    interrupted: bool,
-    /// Seconds the engine spent scoring SGs (included in `seconds`).
-    score_seconds: f64,
-    solution_file: Option<&'a Path>,
-    /// Seconds from the start of the command to the start of the engine (reading the file,
-    /// neighbour lists, loading a model).
-    setup_seconds: f64,
-    /// Peak resident memory of this process in KiB (`VmHWM`, Linux only).
-    peak_rss_kib: Option<u64>,
-    /// The effective configuration (after `--set` and the shorthand flags).
-    config: &'a SolverConfig,
-}
-
 /// Shows the best cost and the budget used on a terminal.
 struct ProgressObserver {
     bar: ProgressBar,
@@ -84,13 +52,7 @@ impl Observer for ProgressObserver {
     }
 }
 
-fn check_args(args: &Args) -> anyhow::Result<()> {
-    if !(args.time.is_finite() && args.time > 0.0) {
-        bail!(
-            "--time must be a positive number of seconds, got {}",
-            args.time
-        );
-    }
+fn check_outputs(args: &Args) -> anyhow::Result<()> {
     // Outputs are checked before the budget is spent, not after.
     for (flag, path) in [("--out", &args.out), ("--trajectory", &args.trajectory)] {
         if let Some(path) = path {
@@ -114,18 +76,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // Installed first: a stop request while the file or a model loads stops the search at its
     // first check, and the initial solution is reported.
     let interrupted = crate::signals::stop_flag()?;
-    check_args(&args)?;
-    let chosen = args.config.chosen()?;
-    let resources = args.config.resources(&chosen.config)?;
+    let stop = StopRule {
+        time: Some(args.time),
+        iterations: args.iterations,
+    };
+    let spec = RunSpec::resolve(&args.config, stop, args.seed)?;
+    check_outputs(&args)?;
     let instance = nrr_data::read_vrp(&args.instance)?;
     let bks = nrr_data::find_bks(&args.instance)
         .with_context(|| format!("looking up the BKS of {}", args.instance.display()))?;
     let problem = Problem::new(instance);
 
     let setup = started.elapsed();
-    let budget = Duration::from_secs_f64(args.time).saturating_sub(setup);
-    let mut rules = vec![Stop::Time(budget), Stop::Interrupt(interrupted.clone())];
-    rules.extend(args.iterations.map(Stop::Iterations));
+    let stop = spec.stop.stop(setup, Some(interrupted.clone()));
 
     let bar = ProgressBar::new(1000);
     bar.set_style(
@@ -134,10 +97,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             .progress_chars("=> "),
     );
     let observers: Vec<Box<dyn Observer>> = vec![Box::new(ProgressObserver { bar: bar.clone() })];
-    let result =
-        chosen
-            .config
-            .solve(&problem, &resources, Stop::any(rules), args.seed, observers)?;
+    let result = spec
+        .config
+        .solve(&problem, &spec.resources, stop, spec.seed, observers)?;
     bar.finish_and_clear();
 
     if let Some(path) = &args.out {
@@ -148,13 +110,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let summary = summarise(
         &args,
-        &chosen,
+        &spec,
         &problem,
         &result,
         bks.map(|b| b.cost),
         &interrupted,
         setup,
-    );
+    )?;
     if args.json {
         println!("{}", serde_json::to_string(&summary)?);
     } else {
@@ -163,21 +125,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn summarise<'a>(
-    args: &'a Args,
-    chosen: &'a Chosen,
-    problem: &'a Problem,
+fn summarise(
+    args: &Args,
+    spec: &RunSpec,
+    problem: &Problem,
     result: &RunResult,
     bks: Option<f64>,
     interrupted: &AtomicBool,
     setup: Duration,
-) -> Summary<'a> {
+) -> anyhow::Result<RunSummary> {
     let seconds = result.elapsed.as_secs_f64();
-    Summary {
-        instance: problem.instance().name(),
+    Ok(RunSummary {
+        instance: problem.instance().name().to_string(),
         customers: problem.instance().num_customers(),
-        method: &chosen.name,
-        seed: args.seed,
+        method: spec.name.clone(),
+        seed: spec.seed,
         cost: result.cost,
         routes: result.solution.num_routes(),
         initial_cost: result.initial_cost,
@@ -188,11 +150,12 @@ fn summarise<'a>(
         gap_percent: bks.map(|b| 100.0 * (result.cost - b) / b),
         interrupted: interrupted.load(Ordering::Relaxed),
         score_seconds: result.stats.time_score.as_secs_f64(),
-        solution_file: args.out.as_deref(),
+        solution_file: args.out.clone(),
         setup_seconds: setup.as_secs_f64(),
         peak_rss_kib: peak_rss_kib(),
-        config: &chosen.config,
-    }
+        provenance: spec.provenance()?,
+        config: serde_json::to_value(&spec.config)?,
+    })
 }
 
 /// This process's resident-memory high-water mark in KiB, from `/proc/self/status` (Linux).
@@ -202,7 +165,7 @@ fn peak_rss_kib() -> Option<u64> {
     line.split_whitespace().nth(1)?.parse().ok()
 }
 
-fn print_text(s: &Summary) {
+fn print_text(s: &RunSummary) {
     println!("instance   {} ({} customers)", s.instance, s.customers);
     println!("method     {} (seed {})", s.method, s.seed);
     match (s.bks, s.gap_percent) {
@@ -218,7 +181,7 @@ fn print_text(s: &Summary) {
         s.iterations_per_second,
         if s.interrupted { ", interrupted" } else { "" }
     );
-    if let Some(path) = s.solution_file {
+    if let Some(path) = &s.solution_file {
         println!("solution   {}", path.display());
     }
 }

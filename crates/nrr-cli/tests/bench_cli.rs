@@ -354,3 +354,114 @@ fn two_shards_cover_the_runs_once_and_include_merges_them() {
     );
     assert!(err.contains("1 ≤ K ≤ N"), "{err}");
 }
+
+/// `nrr config show PRESET --set ...` written to `path`.
+fn write_config(path: &Path, preset: &str, set: &[&str]) {
+    let mut c = nrr();
+    c.args(["config", "show", preset]);
+    for s in set {
+        c.args(["--set", s]);
+    }
+    let output = c.output().unwrap();
+    ok(&output);
+    std::fs::write(path, output.stdout).unwrap();
+}
+
+#[test]
+fn a_config_file_is_a_method_and_every_run_keeps_a_checked_solution() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("results");
+    let file = dir.path().join("mine.toml");
+    write_config(&file, "nrr-heuristic", &["search.selector.max=4"]);
+    let vrp = shipped("A-n32-k5.vrp");
+    let run = || {
+        let output = nrr()
+            .arg("bench")
+            .arg("--instances")
+            .arg(&vrp)
+            .arg("--methods")
+            .arg(format!("savings,{}", file.display()))
+            .args(["--seeds", "1", "--budget", "1", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        ok(&output);
+        String::from_utf8_lossy(&output.stderr).into_owned()
+    };
+    run();
+    let runs = lines(&out.join("runs.jsonl"));
+    let labels: Vec<&serde_json::Value> = runs.iter().map(|r| &r["method"]).collect();
+    assert_eq!(labels, ["savings", "mine"], "a file is labelled with its stem");
+    assert_eq!(runs[1]["config"]["search"]["selector"]["max"], 4, "the file ran");
+    assert!(runs[1]["iterations"].as_u64().unwrap() >= 1);
+
+    let instance = nrr_data::read_vrp(&vrp).unwrap();
+    for r in &runs {
+        assert_eq!(r["validated"], true, "{r}");
+        let relative = r["solution_file"].as_str().unwrap();
+        assert!(relative.starts_with("solutions/"), "{relative}");
+        let sol = nrr_data::read_sol(&out.join(relative)).unwrap();
+        sol.solution.validate(&instance).unwrap();
+        assert_eq!(sol.solution.cost(&instance), r["cost"].as_f64().unwrap());
+        assert_eq!(r["version"], env!("CARGO_PKG_VERSION"));
+        assert!(r["commit"].as_str().is_some_and(|c| !c.is_empty()), "{r}");
+        assert!(r["threads"].as_u64().unwrap() >= 1);
+        assert!(r["cpu"].as_str().is_some_and(|c| !c.is_empty()), "{r}");
+        assert_eq!(r["config_hash"].as_str().unwrap().len(), 16);
+    }
+    assert_ne!(runs[0]["solution_file"], runs[1]["solution_file"]);
+    assert_ne!(runs[0]["config_hash"], runs[1]["config_hash"]);
+    let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(md.contains("| data | mine | 1 | 1 |"), "{md}");
+
+    // Resuming: the file's run is found by its label.
+    let again = run();
+    assert!(
+        again.contains("2 already in") && again.contains(", 0 to run"),
+        "{again}"
+    );
+}
+
+#[test]
+fn bad_methods_and_solve_arguments_fail_before_any_run_naming_them() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("r");
+    let bench = |methods: &str, extra: &[&str]| {
+        let output = nrr()
+            .arg("bench")
+            .arg("--instances")
+            .arg(shipped("A-n32-k5.vrp"))
+            .args(["--methods", methods, "--seeds", "1", "--budget", "1", "--out"])
+            .arg(&out)
+            .arg("--")
+            .args(extra)
+            .output()
+            .unwrap();
+        failure(&output)
+    };
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[init.construction]\nkind = \"savings\"\nlamda = 2.0\n").unwrap();
+    let err = bench(&format!("savings,{}", bad.display()), &[]);
+    assert!(err.contains("bad.toml") && err.contains("lamda"), "{err}");
+    let err = bench(&dir.path().join("missing.toml").display().to_string(), &[]);
+    assert!(err.contains("missing.toml"), "{err}");
+
+    std::fs::create_dir(dir.path().join("a")).unwrap();
+    std::fs::create_dir(dir.path().join("b")).unwrap();
+    let (a, b) = (dir.path().join("a/mine.toml"), dir.path().join("b/mine.toml"));
+    write_config(&a, "rr", &[]);
+    write_config(&b, "nrr-heuristic", &[]);
+    let err = bench(&format!("{},{}", a.display(), b.display()), &[]);
+    assert!(err.contains("both labelled mine"), "{err}");
+
+    // The arguments after `--` go through the same checks as `nrr solve`'s.
+    let err = bench("nrr-heuristic", &["--set", "search.selector.maxx=3"]);
+    assert!(err.contains("search.selector.maxx"), "{err}");
+    let err = bench("savings", &["--scorer", "random"]);
+    assert!(err.contains("loop methods only"), "{err}");
+    let err = bench("nrr-heuristic", &["--method", "rr"]);
+    assert!(err.contains("do not go after --"), "{err}");
+    let err = bench("nrr-heuristic", &["--out", "x.sol"]);
+    assert!(err.contains("--out"), "{err}");
+    assert!(!out.exists(), "nothing was run or written");
+}

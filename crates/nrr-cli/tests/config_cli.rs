@@ -66,9 +66,15 @@ fn a_preset_written_out_and_read_back_gives_the_identical_solution() {
             std::fs::read(&b).unwrap(),
             "{preset}: the same routes"
         );
-        assert_eq!(from_file["method"], "config");
-        // The effective configuration is in the summary, the same from both ways in.
+        // A file's runs are labelled with its stem.
+        assert_eq!(from_file["method"], preset);
+        // The effective configuration is in the summary, the same from both ways in, and so
+        // is its hash.
         assert_eq!(from_preset["config"], from_file["config"], "{preset}");
+        assert_eq!(
+            from_preset["config_hash"], from_file["config_hash"],
+            "{preset}"
+        );
         let toml: toml::Value = toml::from_str(&show(preset, set)).unwrap();
         assert_eq!(
             serde_json::to_value(&toml).unwrap(),
@@ -87,6 +93,59 @@ fn a_preset_written_out_and_read_back_gives_the_identical_solution() {
         &dir.path().join("c.sol"),
     ));
     assert_eq!(changed["config"]["search"]["selector"]["max"], 1);
+}
+
+#[test]
+fn the_summary_names_the_build_the_machine_and_the_configuration() {
+    let dir = tempfile::tempdir().unwrap();
+    let run = |args: &[&str], threads: &str| {
+        let mut c = nrr();
+        c.arg("solve")
+            .arg(shipped("A-n32-k5.vrp"))
+            .args(["--iterations", "2", "--json"])
+            .args(args)
+            .env("RAYON_NUM_THREADS", threads);
+        json(&c.output().unwrap())
+    };
+    let rr = run(&["--method", "rr"], "3");
+    assert_eq!(rr["version"], env!("CARGO_PKG_VERSION"));
+    assert_eq!(rr["threads"], 3, "the rayon pool of the run");
+    assert_eq!(run(&["--method", "rr"], "1")["threads"], 1);
+    let commit = rr["commit"].as_str().unwrap();
+    let head = std::process::Command::new("git")
+        .args(["rev-parse", "HEAD"])
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .ok()
+        .filter(|o| o.status.success());
+    match head {
+        // Built in this checkout: the commit it was built from, which is the one checked out.
+        Some(head) => assert_eq!(commit, String::from_utf8_lossy(&head.stdout).trim()),
+        None => assert_eq!(commit, "unknown"),
+    }
+    let cpu = rr["cpu"].as_str().unwrap();
+    let model = std::fs::read_to_string("/proc/cpuinfo").ok().and_then(|t| {
+        t.lines()
+            .find(|l| l.starts_with("model name"))
+            .and_then(|l| l.split_once(':'))
+            .map(|(_, v)| v.trim().to_string())
+    });
+    assert_eq!(cpu, model.as_deref().unwrap_or("unknown"));
+
+    let hash = |summary: &serde_json::Value| summary["config_hash"].as_str().unwrap().to_string();
+    let rr_hash = hash(&rr);
+    assert_eq!(rr_hash.len(), 16);
+    assert!(rr_hash.chars().all(|c| c.is_ascii_hexdigit()), "{rr_hash}");
+    // The same configuration, however given, hashes the same; another one differently.
+    assert_eq!(hash(&run(&["--method", "rr", "--seed", "9"], "2")), rr_hash);
+    let file = dir.path().join("mine.toml");
+    std::fs::write(&file, show("rr", &[])).unwrap();
+    let from_file = run(&["--config", file.to_str().unwrap()], "2");
+    assert_eq!(hash(&from_file), rr_hash);
+    assert_eq!(from_file["method"], "mine");
+    let changed = run(&["--method", "rr", "--set", "search.selector.count=4"], "2");
+    assert_ne!(hash(&changed), rr_hash);
+    assert_ne!(hash(&run(&["--method", "nrr-heuristic"], "2")), rr_hash);
 }
 
 #[test]

@@ -99,23 +99,29 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("exists, skipped"));
     assert_eq!(std::fs::read(&file).unwrap(), bytes);
 
+    let bad = dir.path().join("bad.toml");
+    std::fs::write(&bad, "[init.construction]\nkind = \"savings\"\nlamda = 2.0\n").unwrap();
     for (flags, message) in [
-        (
-            &["--nsf-model", "nsf-sisr"][..],
-            "apply to --drive nsf only",
-        ),
-        (
-            &["--pomo-model", "pomo-n50"][..],
-            "applies to --recreate pomo only",
-        ),
+        (&["--nsf-model", "nsf-sisr"][..], "nsf scorer only"),
+        (&["--model", "pomo-n50"][..], "pomo recreate only"),
         (
             &["--backend", "tract"][..],
-            "apply to --recreate pomo or --drive nsf only",
+            "apply to the learned parts (POMO, NSF) only",
         ),
         (
-            &["--recreate", "pomo", "--pomo-model", "/nonexistent/pomo-x"][..],
+            &["--method", "nrr", "--model", "/nonexistent/pomo-x"][..],
             "/nonexistent/pomo-x.json",
         ),
+        (&["--method", "savings"][..], "savings only constructs"),
+        (
+            &["--method", "rr"][..],
+            "sisr or pomo recreate only, not with best-insertion (rr)",
+        ),
+        (
+            &["--set", "search.selector.maxx=3"][..],
+            "search.selector.maxx",
+        ),
+        (&["--config", bad.to_str().unwrap()][..], "bad.toml"),
     ] {
         let out = nrr()
             .args(["sg-data", "--instances", vrp.to_str().unwrap()])
@@ -153,7 +159,7 @@ fn sg_data_labels_pomo_recreations_in_an_nrr_run() {
     let vrp = shipped("X-n101-k25.vrp");
     let out = nrr()
         .args(["sg-data", "--instances", vrp.to_str().unwrap()])
-        .args(["--recreate", "pomo", "--pomo-model", "pomo-n50"])
+        .args(["--method", "nrr", "--model", "pomo-n50"])
         .args(["--iterations", "3", "--every", "1", "--max-groups", "2"])
         .args(["--out", dir.path().to_str().unwrap()])
         .output()
@@ -164,8 +170,8 @@ fn sg_data_labels_pomo_recreations_in_an_nrr_run() {
     let [meta] = &npz_arrays::<i64>(dir.path(), "X-n101-k25", &["meta"])[..] else {
         unreachable!()
     };
-    // n, capacity, seed, drive (random), recreate (POMO)
-    assert_eq!(meta, &[100, 206, 1, 0, 1]);
+    // n, capacity, seed, scorer (nrr's own: potential), recreate (POMO)
+    assert_eq!(meta, &[100, 206, 1, 1, 1]);
     let floats = npz_arrays::<f64>(dir.path(), "X-n101-k25", &["gain", "sg_cost"]);
     assert!(!floats[0].is_empty());
     for (gain, cost) in floats[0].iter().zip(&floats[1]) {
@@ -177,31 +183,28 @@ fn sg_data_labels_pomo_recreations_in_an_nrr_run() {
 }
 
 #[test]
-fn sg_data_records_the_scores_of_the_drive_scorer() {
+fn sg_data_records_the_scores_of_the_runs_scorer() {
     let vrp = shipped("X-n101-k25.vrp");
-    let inner_scores = |drive: &str| {
+    let inner_scores = |flags: &[&str], scorer_code: i64| {
         let dir = tempfile::tempdir().unwrap();
         let out = nrr()
             .args(["sg-data", "--instances", vrp.to_str().unwrap()])
-            .args(["--drive", drive])
+            .args(flags)
             .args(["--iterations", "3", "--every", "2", "--max-groups", "5"])
             .args(["--out", dir.path().to_str().unwrap()])
             .output()
             .unwrap();
         let err = String::from_utf8_lossy(&out.stderr);
-        assert!(out.status.success(), "{err}");
+        assert!(out.status.success(), "{flags:?}: {err}");
         let meta = npz_arrays::<i64>(dir.path(), "X-n101-k25", &["meta"]).remove(0);
-        // n, capacity, seed, drive code, recreate code (SISR)
-        let drive_code = ["random", "potential", "nsf"]
-            .iter()
-            .position(|d| *d == drive)
-            .unwrap();
-        assert_eq!(meta, [100, 206, 1, drive_code as i64, 0]);
+        // n, capacity, seed, scorer code, recreate code (SISR)
+        assert_eq!(meta, [100, 206, 1, scorer_code, 0], "{flags:?}");
         npz_arrays::<f64>(dir.path(), "X-n101-k25", &["inner_score"]).remove(0)
     };
-    let random = inner_scores("random");
-    let potential = inner_scores("potential");
-    let nsf = inner_scores("nsf");
+    // nrr-heuristic's own scorer is random (code 0).
+    let random = inner_scores(&["--method", "nrr-heuristic"], 0);
+    let potential = inner_scores(&["--scorer", "potential"], 1);
+    let nsf = inner_scores(&["--scorer", "nsf"], 2);
     assert!(!random.is_empty());
     assert!(random.iter().all(|s| (0.0..1.0).contains(s)), "{random:?}");
     assert_ne!(random, potential);
