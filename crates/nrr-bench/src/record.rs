@@ -573,7 +573,10 @@ mod tests {
         r.solution_file = Some("solutions/X/a.rr.s1.5000ms.sol".into());
         r.validated = true;
         let json = serde_json::to_value(&r).unwrap();
-        assert_eq!((&json["commit"], &json["threads"]), (&"abc".into(), &2.into()));
+        assert_eq!(
+            (&json["commit"], &json["threads"]),
+            (&"abc".into(), &2.into())
+        );
         assert_eq!(serde_json::from_value::<RunRecord>(json).unwrap(), r);
     }
 

@@ -307,14 +307,19 @@ mod tests {
         let vrp = data.join("A-n32-k5.vrp");
         check_solution(&vrp, &data.join("A-n32-k5.sol"), 784.0).unwrap();
         let e = check_solution(&vrp, &data.join("A-n32-k5.sol"), 790.0).unwrap_err();
-        assert!(e.to_string().contains("cost 784, the run reported 790"), "{e}");
+        assert!(
+            e.to_string().contains("cost 784, the run reported 790"),
+            "{e}"
+        );
         let dir = tempfile::tempdir().unwrap();
         let short = dir.path().join("short.sol");
         std::fs::write(&short, "Route #1: 1 2 3\nCost 10\n").unwrap();
         let e = check_solution(&vrp, &short, 10.0).unwrap_err().to_string();
         assert!(e.contains("short.sol") && e.contains("not feasible"), "{e}");
         let missing = dir.path().join("missing.sol");
-        let e = check_solution(&vrp, &missing, 10.0).unwrap_err().to_string();
+        let e = check_solution(&vrp, &missing, 10.0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("missing.sol"), "{e}");
     }
 }

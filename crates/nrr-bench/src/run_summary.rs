@@ -154,7 +154,10 @@ mod tests {
             config: serde_json::json!({"init": {}}),
         };
         let json = serde_json::to_value(&summary).unwrap();
-        assert_eq!(json["threads"], 2, "the provenance fields are top-level: {json}");
+        assert_eq!(
+            json["threads"], 2,
+            "the provenance fields are top-level: {json}"
+        );
         assert_eq!(json["config_hash"], summary.provenance.config_hash);
         let back: RunSummary = serde_json::from_value(json).unwrap();
         assert_eq!(back, summary);

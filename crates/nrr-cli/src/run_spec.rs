@@ -347,7 +347,6 @@ impl ConfigArgs {
         }
         Ok(())
     }
-
 }
 
 /// `value` as a TOML string literal (paths and numbers given to string keys stay strings).

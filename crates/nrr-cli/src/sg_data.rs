@@ -75,7 +75,12 @@ fn labelled_loop(spec: &RunSpec) -> anyhow::Result<(&SearchConfig, [i64; 2])> {
         );
     };
     let scorer = code(&SCORER_CODES, "scorer", search.scorer.kind(), &spec.name)?;
-    let recreate = code(&RECREATE_CODES, "recreate", search.recreate.kind(), &spec.name)?;
+    let recreate = code(
+        &RECREATE_CODES,
+        "recreate",
+        search.recreate.kind(),
+        &spec.name,
+    )?;
     Ok((search, [scorer, recreate]))
 }
 

@@ -391,8 +391,15 @@ fn a_config_file_is_a_method_and_every_run_keeps_a_checked_solution() {
     run();
     let runs = lines(&out.join("runs.jsonl"));
     let labels: Vec<&serde_json::Value> = runs.iter().map(|r| &r["method"]).collect();
-    assert_eq!(labels, ["savings", "mine"], "a file is labelled with its stem");
-    assert_eq!(runs[1]["config"]["search"]["selector"]["max"], 4, "the file ran");
+    assert_eq!(
+        labels,
+        ["savings", "mine"],
+        "a file is labelled with its stem"
+    );
+    assert_eq!(
+        runs[1]["config"]["search"]["selector"]["max"], 4,
+        "the file ran"
+    );
     assert!(runs[1]["iterations"].as_u64().unwrap() >= 1);
 
     let instance = nrr_data::read_vrp(&vrp).unwrap();
@@ -431,7 +438,15 @@ fn bad_methods_and_solve_arguments_fail_before_any_run_naming_them() {
             .arg("bench")
             .arg("--instances")
             .arg(shipped("A-n32-k5.vrp"))
-            .args(["--methods", methods, "--seeds", "1", "--budget", "1", "--out"])
+            .args([
+                "--methods",
+                methods,
+                "--seeds",
+                "1",
+                "--budget",
+                "1",
+                "--out",
+            ])
             .arg(&out)
             .arg("--")
             .args(extra)
@@ -440,7 +455,11 @@ fn bad_methods_and_solve_arguments_fail_before_any_run_naming_them() {
         failure(&output)
     };
     let bad = dir.path().join("bad.toml");
-    std::fs::write(&bad, "[init.construction]\nkind = \"savings\"\nlamda = 2.0\n").unwrap();
+    std::fs::write(
+        &bad,
+        "[init.construction]\nkind = \"savings\"\nlamda = 2.0\n",
+    )
+    .unwrap();
     let err = bench(&format!("savings,{}", bad.display()), &[]);
     assert!(err.contains("bad.toml") && err.contains("lamda"), "{err}");
     let err = bench(&dir.path().join("missing.toml").display().to_string(), &[]);
@@ -448,7 +467,10 @@ fn bad_methods_and_solve_arguments_fail_before_any_run_naming_them() {
 
     std::fs::create_dir(dir.path().join("a")).unwrap();
     std::fs::create_dir(dir.path().join("b")).unwrap();
-    let (a, b) = (dir.path().join("a/mine.toml"), dir.path().join("b/mine.toml"));
+    let (a, b) = (
+        dir.path().join("a/mine.toml"),
+        dir.path().join("b/mine.toml"),
+    );
     write_config(&a, "rr", &[]);
     write_config(&b, "nrr-heuristic", &[]);
     let err = bench(&format!("{},{}", a.display(), b.display()), &[]);

@@ -9,9 +9,9 @@ mod common;
 use common::{json, nrr};
 use std::path::Path;
 
-/// `nrr solve INSTANCE --method METHOD --seed 3 --iterations ITERATIONS`: the cost and the
-/// `.sol` it wrote.
-fn run(instance: &str, method: &str, iterations: u64) -> (f64, String) {
+/// `nrr solve INSTANCE --method METHOD --seed 3 --iterations ITERATIONS EXTRA...`: the cost
+/// and the `.sol` it wrote.
+fn run(instance: &str, method: &str, iterations: u64, extra: &[&str]) -> (f64, String) {
     let vrp = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../../shared/data/cvrplib/X")
         .join(format!("{instance}.vrp"));
@@ -21,6 +21,7 @@ fn run(instance: &str, method: &str, iterations: u64) -> (f64, String) {
         .arg("solve")
         .arg(&vrp)
         .args(["--method", method, "--seed", "3", "--time", "600", "--json"])
+        .args(extra)
         .args(["--iterations", &iterations.to_string(), "--out"])
         .arg(&sol)
         .output()
@@ -37,24 +38,66 @@ fn routes(sol: &str) -> Vec<&str> {
 
 /// FNV-1a of the routes, a short fingerprint of the whole solution.
 fn fingerprint(sol: &str) -> u64 {
-    routes(sol).join("\n").bytes().fold(0xcbf2_9ce4_8422_2325, |h, b| {
-        (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
-    })
+    routes(sol)
+        .join("\n")
+        .bytes()
+        .fold(0xcbf2_9ce4_8422_2325, |h, b| {
+            (h ^ u64::from(b)).wrapping_mul(0x0100_0000_01b3)
+        })
 }
+
+/// A pinned run: instance, method, extra flags, iterations; then its cost and fingerprint.
+type Pin = (
+    &'static str,
+    &'static str,
+    &'static [&'static str],
+    u64,
+    f64,
+    u64,
+);
 
 #[test]
 fn every_preset_computes_what_it_computed_before() {
-    let pinned: [(&str, &str, u64, f64, u64); 5] = [
-        ("X-n219-k73", "savings", 0, 0.0, 0),
-        ("X-n219-k73", "sweep", 0, 0.0, 0),
-        ("X-n219-k73", "rr", 30, 0.0, 0),
-        ("X-n219-k73", "nrr-heuristic", 4, 0.0, 0),
-        ("X-n101-k25", "nrr", 3, 0.0, 0),
+    // rr never improves on its savings start in these budgets (best insertion of whole tours);
+    // rr with SISR exercises its loop (tour kNN SGs, multi selection, annealing) and the SISR
+    // defaults a `kind` reset brings.
+    let sisr: &[&str] = &["--set", "search.recreate.kind=sisr"];
+    let pinned: [Pin; 6] = [
+        (
+            "X-n219-k73",
+            "savings",
+            &[],
+            0,
+            118364.0,
+            4689201839290333608,
+        ),
+        (
+            "X-n219-k73",
+            "sweep",
+            &[],
+            0,
+            145710.0,
+            15976818281771196148,
+        ),
+        ("X-n219-k73", "rr", &[], 300, 118364.0, 4689201839290333608),
+        ("X-n101-k25", "rr", sisr, 30, 27591.0, 3020165291314251555),
+        (
+            "X-n219-k73",
+            "nrr-heuristic",
+            &[],
+            4,
+            117783.0,
+            16438076611915303494,
+        ),
+        ("X-n101-k25", "nrr", &[], 3, 28986.0, 3896828405350413746),
     ];
-    let mut found = Vec::new();
-    for (instance, method, iterations, _, _) in pinned {
-        let (cost, sol) = run(instance, method, iterations);
-        found.push((instance, method, iterations, cost, fingerprint(&sol)));
+    let mut found: Vec<Pin> = Vec::new();
+    for (instance, method, extra, iterations, _, _) in pinned {
+        let (cost, sol) = run(instance, method, iterations, extra);
+        found.push((instance, method, extra, iterations, cost, fingerprint(&sol)));
     }
-    assert_eq!(found, pinned, "(instance, method, iterations, cost, fingerprint)");
+    assert_eq!(
+        found, pinned,
+        "(instance, method, extra, iterations, cost, fingerprint)"
+    );
 }

@@ -100,7 +100,11 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
     assert_eq!(std::fs::read(&file).unwrap(), bytes);
 
     let bad = dir.path().join("bad.toml");
-    std::fs::write(&bad, "[init.construction]\nkind = \"savings\"\nlamda = 2.0\n").unwrap();
+    std::fs::write(
+        &bad,
+        "[init.construction]\nkind = \"savings\"\nlamda = 2.0\n",
+    )
+    .unwrap();
     for (flags, message) in [
         (&["--nsf-model", "nsf-sisr"][..], "nsf scorer only"),
         (&["--model", "pomo-n50"][..], "pomo recreate only"),

@@ -43,10 +43,14 @@ const NSF_OR_POTENTIAL: &str = r#"
 #[test]
 fn the_fallback_kind_parses_and_round_trips_through_toml() {
     let config = SolverConfig::from_toml(&with_scorer(NSF_OR_POTENTIAL)).unwrap();
-    let mut nsf = NsfParams::default();
-    nsf.model = "models/nsf-sisr".into();
-    let mut potential = PotentialParams::default();
-    potential.noise = 0.0;
+    let nsf = NsfParams {
+        model: "models/nsf-sisr".into(),
+        ..NsfParams::default()
+    };
+    let potential = PotentialParams {
+        noise: 0.0,
+        ..PotentialParams::default()
+    };
     let expected = ScorerConfig::Fallback {
         primary: Box::new(ScorerConfig::Nsf(nsf)),
         fallback: Box::new(ScorerConfig::Potential(potential)),
@@ -155,8 +159,10 @@ fn a_fallback_scorer_builds_and_a_never_failing_primary_changes_nothing() {
     assert_eq!(built.name(), "fallback");
 
     // Nested values are checked when built from code, too.
-    let mut potential = PotentialParams::default();
-    potential.noise = -1.0;
+    let potential = PotentialParams {
+        noise: -1.0,
+        ..PotentialParams::default()
+    };
     let bad = ScorerConfig::Fallback {
         primary: Box::new(ScorerConfig::Random),
         fallback: Box::new(ScorerConfig::Potential(potential)),
@@ -167,8 +173,10 @@ fn a_fallback_scorer_builds_and_a_never_failing_primary_changes_nothing() {
     );
 
     // A nested NSF model is loaded (or refused) like a top-level one.
-    let mut nsf = NsfParams::default();
-    nsf.model = "/nonexistent/nsf-x".into();
+    let nsf = NsfParams {
+        model: "/nonexistent/nsf-x".into(),
+        ..NsfParams::default()
+    };
     let learned = ScorerConfig::Fallback {
         primary: Box::new(ScorerConfig::Nsf(nsf)),
         fallback: Box::new(ScorerConfig::Random),

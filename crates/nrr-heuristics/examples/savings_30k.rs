@@ -8,7 +8,9 @@ use nrr_core::{
     InitialSolution, Instance, Metric, Problem, ScoreContext, Scorer, SolverRng, SubGraphBuilder,
     WorkingSolution,
 };
-use nrr_heuristics::{AddNn, PotentialScorer, Savings, Sweep, SweepSgParams, SweepSubGraphs, TourKnn};
+use nrr_heuristics::{
+    AddNn, PotentialScorer, Savings, Sweep, SweepSgParams, SweepSubGraphs, TourKnn,
+};
 use rand::{Rng, SeedableRng};
 use std::time::Instant;
 

@@ -108,29 +108,21 @@ fn methods() -> Vec<Method> {
         ),
         (
             "savings (sub-instance)".into(),
-            Box::new(|i, _, r| {
-                sisr(0, false).solve(i, None, None, r)
-            }),
+            Box::new(|i, _, r| sisr(0, false).solve(i, None, None, r)),
         ),
         (
             "savings + LS".into(),
-            Box::new(|i, _, r| {
-                sisr(0, true).solve(i, None, None, r)
-            }),
+            Box::new(|i, _, r| sisr(0, true).solve(i, None, None, r)),
         ),
         (
             "warm start + LS".into(),
-            Box::new(|i, s, r| {
-                sisr(0, true).solve(i, Some(s), None, r)
-            }),
+            Box::new(|i, s, r| sisr(0, true).solve(i, Some(s), None, r)),
         ),
     ];
     for iters in [250u64, 500, 1000, 2000, 5000, 10000] {
         out.push((
             format!("SISR {iters} it"),
-            Box::new(move |i, s, r| {
-                sisr(iters, true).solve(i, Some(s), None, r)
-            }),
+            Box::new(move |i, s, r| sisr(iters, true).solve(i, Some(s), None, r)),
         ));
     }
     out.push((

@@ -210,13 +210,22 @@ mod tests {
         let sweep = run(&mut Sweep::default(), &problem, &mut rng());
         let ratio = sweep.cost(inst) / savings.cost(inst);
         assert!(ratio > 1.01, "the sweep is costlier here: {ratio}");
-        let mut strict = Alternative::new(Savings::default(), Sweep::default(), within(0.0)).unwrap();
+        let mut strict =
+            Alternative::new(Savings::default(), Sweep::default(), within(0.0)).unwrap();
         assert_eq!(run(&mut strict, &problem, &mut rng()), savings);
-        let mut loose =
-            Alternative::new(Savings::default(), Sweep::default(), within(ratio - 1.0 + 1e-9)).unwrap();
+        let mut loose = Alternative::new(
+            Savings::default(),
+            Sweep::default(),
+            within(ratio - 1.0 + 1e-9),
+        )
+        .unwrap();
         assert_eq!(run(&mut loose, &problem, &mut rng()), sweep);
-        let mut short =
-            Alternative::new(Savings::default(), Sweep::default(), within(ratio - 1.0 - 1e-6)).unwrap();
+        let mut short = Alternative::new(
+            Savings::default(),
+            Sweep::default(),
+            within(ratio - 1.0 - 1e-6),
+        )
+        .unwrap();
         assert_eq!(run(&mut short, &problem, &mut rng()), savings);
     }
 
@@ -274,7 +283,8 @@ mod tests {
         let m = ExplicitMatrix::from_lower_row(4, vec![2.0, 2.0, 1.0, 3.0, 2.0, 1.0]).unwrap();
         let inst = Instance::from_matrix("m", m, vec![0, 1, 1, 1], 2).unwrap();
         let problem = Problem::new(inst);
-        let mut init = Alternative::new(Savings::default(), Sweep::default(), within(10.0)).unwrap();
+        let mut init =
+            Alternative::new(Savings::default(), Sweep::default(), within(10.0)).unwrap();
         let s = run(&mut init, &problem, &mut SolverRng::seed_from_u64(1));
         let savings = run(
             &mut Savings::default(),

@@ -107,7 +107,6 @@ impl<I: InitialSolution> FewerRoutes<I> {
         self.search = search;
         self
     }
-
 }
 
 impl<I: InitialSolution> InitialSolution for FewerRoutes<I> {

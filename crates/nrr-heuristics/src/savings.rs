@@ -1,9 +1,9 @@
 //! Clarke-Wright parallel savings, restricted to nearest-neighbour pairs.
 
+use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
     DEPOT, InitialSolution, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
 };
-use nrr_core::params::{Check, ParamError, Params};
 use rayon::slice::ParallelSliceMut;
 use serde::{Deserialize, Serialize};
 

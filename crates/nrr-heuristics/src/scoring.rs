@@ -312,7 +312,8 @@ impl Scorer for PotentialScorer {
             .zip(z)
             .map(|(s, z)| {
                 let p = s.fresh_share;
-                self.params.geometry_weight * z + self.params.mix_weight * 4.0 * p * (1.0 - p) - self.params.staleness_weight * s.staleness
+                self.params.geometry_weight * z + self.params.mix_weight * 4.0 * p * (1.0 - p)
+                    - self.params.staleness_weight * s.staleness
                     + self.params.slack_weight * s.slack
                     + self.params.noise * rng.random::<f64>()
             })

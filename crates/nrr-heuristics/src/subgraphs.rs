@@ -723,8 +723,8 @@ mod tests {
             ..AddNnParams::default()
         })
         .unwrap()
-            .build(&problem, &state, &mut rng)
-            .unwrap()
+        .build(&problem, &state, &mut rng)
+        .unwrap()
         {
             assert_eq!(g.num_customers(), 110);
         }

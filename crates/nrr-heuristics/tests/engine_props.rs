@@ -32,7 +32,7 @@ fn builder(i: u8) -> Box<dyn SubGraphBuilder> {
         0 | 1 => Box::new(
             SweepSubGraphs::new(SweepSgParams {
                 target: 20,
-                disjoint: i % 4 == 0,
+                disjoint: i.is_multiple_of(4),
                 ..SweepSgParams::default()
             })
             .unwrap(),

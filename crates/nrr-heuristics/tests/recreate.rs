@@ -400,7 +400,10 @@ fn budgets_and_names() {
         SisrRecreate::default().params().iterations,
         IterationBudget::PerCustomer(20.0)
     );
-    assert_eq!(BestInsertion::default().params().order, InsertionOrder::Random);
+    assert_eq!(
+        BestInsertion::default().params().order,
+        InsertionOrder::Random
+    );
     assert_eq!(SisrRecreate::default().name(), "sisr");
 }
 
@@ -493,7 +496,7 @@ fn both_recreators_work_inside_the_engine() {
             .run()
             .expect("the engine runs")
     };
-    let bi = run(Box::new(BestInsertion::default()));
+    let bi = run(Box::<BestInsertion>::default());
     let sisr = run(Box::new(fixed(300)));
     for r in [&bi, &sisr] {
         r.solution.validate(problem.instance()).unwrap();

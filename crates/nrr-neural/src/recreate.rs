@@ -310,8 +310,8 @@ impl PomoRecreate {
             .map(|(sub, ranked)| {
                 cheapest_distinct(ranked, keep);
                 let inst = sub.instance();
-                let polisher =
-                    (self.params.polish > 0 && !ranked.is_empty()).then(|| LocalSearchPolish::new(inst));
+                let polisher = (self.params.polish > 0 && !ranked.is_empty())
+                    .then(|| LocalSearchPolish::new(inst));
                 let mut best: Option<(Solution, f64)> = None;
                 for &(cost, tour) in ranked.iter() {
                     let sol = tour_to_solution(tour);

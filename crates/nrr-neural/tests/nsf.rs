@@ -97,19 +97,25 @@ fn an_instance_without_coordinates_is_an_error_that_a_fallback_scorer_answers() 
     let load = || NsfModel::load(common::nsf_prefix(), &Backend::Tract).unwrap();
     let mut rng = SolverRng::seed_from_u64(0);
     let ctx = ScoreContext::new(0, 0.0);
-    let err = NsfScorer::new(load(), NsfParams::default()).unwrap()
+    let err = NsfScorer::new(load(), NsfParams::default())
+        .unwrap()
         .score(&problem, &state, &sgs, ctx, &mut rng)
         .unwrap_err();
     let err = err.downcast_ref::<NeuralError>().unwrap();
     assert!(matches!(err, NeuralError::Unsupported { .. }), "{err}");
     assert!(err.to_string().contains("coordinates"), "{err}");
 
-    let potential = || PotentialScorer::new(PotentialParams {
-        noise: 0.0,
-        ..PotentialParams::default()
-    })
-    .unwrap();
-    let mut scorer = FallbackScorer::new(NsfScorer::new(load(), NsfParams::default()).unwrap(), potential());
+    let potential = || {
+        PotentialScorer::new(PotentialParams {
+            noise: 0.0,
+            ..PotentialParams::default()
+        })
+        .unwrap()
+    };
+    let mut scorer = FallbackScorer::new(
+        NsfScorer::new(load(), NsfParams::default()).unwrap(),
+        potential(),
+    );
     let s = scorer.score(&problem, &state, &sgs, ctx, &mut rng).unwrap();
     let alone = potential()
         .score(&problem, &state, &sgs, ctx, &mut rng)

@@ -8,9 +8,9 @@ use super::savings::savings_routes;
 use super::solve_batch;
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{Instance, Recreate, Solution, SolverRng, StrategyError, SubProblem};
-use serde::{Deserialize, Serialize};
 use rand::Rng;
 use rand::seq::SliceRandom;
+use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
 /// How many SISR iterations [`SisrRecreate`] runs per sub-problem: in TOML
@@ -289,7 +289,8 @@ impl SisrRecreate {
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .expect("at least one start");
 
-        let iterations = (self.params.iterations.for_customers(n) as f64 * budget_factor).ceil() as u64;
+        let iterations =
+            (self.params.iterations.for_customers(n) as f64 * budget_factor).ceil() as u64;
         let mut best = cur.clone();
         if n >= 2 && iterations > 0 {
             let eps = 1e-9 * m.max_dist().max(1.0);

@@ -8,9 +8,9 @@ use nrr_core::{
     Problem, ScoreContext, Scorer, SolverRng, StrategyError, SubGraph, WorkingSolution,
 };
 use nrr_heuristics::PotentialScorer;
-use serde::{Deserialize, Serialize};
 use ort::value::Tensor;
 use rand::Rng;
+use serde::{Deserialize, Serialize};
 use std::hash::{DefaultHasher, Hash, Hasher};
 use std::time::{Duration, Instant};
 
