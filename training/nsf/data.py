@@ -14,9 +14,11 @@ SG_FEATURES = [
 ]
 
 
-# `meta[3]` of `nrr sg-data --drive`: the scorer that chose the SGs of the labelled run.
+# `meta[3]` of `nrr sg-data` (the run's scorer kind; `--drive` before 2026-12-20): the scorer
+# that chose the SGs of the labelled run.
 DRIVES = ["random", "potential", "nsf"]
-# `meta[4]` of `nrr sg-data --recreate`: the recreate step whose gains are the labels.
+# `meta[4]` of `nrr sg-data` (the run's recreate kind; `--recreate` before 2026-12-20): the
+# recreate step whose gains are the labels.
 RECREATES = ["sisr", "pomo"]
 
 

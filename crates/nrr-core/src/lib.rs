@@ -4,10 +4,12 @@
 //! - the CVRP [`Instance`] (depot and customers as `nalgebra` points, integer demands, a
 //!   capacity and a distance [`Metric`]), the [`Solution`] with its recomputed cost and
 //!   feasibility check, and [`NeighbourLists`] that scale to 30,000 customers;
-//! - the five strategy traits of the ruin-recreate loop ([`InitialSolution`],
+//! - the six strategy traits of the ruin-recreate loop ([`InitialSolution`],
 //!   [`SubGraphBuilder`], [`Scorer`] with [`Selector`], [`Recreate`], [`Acceptance`]), the
 //!   built-in selection policies ([`select`]), [`FallbackScorer`] (a second scorer where the
 //!   first fails), [`Stop`] rules and [`Observer`]s;
+//! - [`params`]: the [`Params`](params::Params) trait every built-in strategy's parameter
+//!   type implements (serde defaults, one range check that names the key);
 //! - the [`Engine`] that runs them ([`WorkingSolution`] keeps tour summaries incremental and
 //!   [`SubProblem`] turns a ruined [`SubGraph`] into a standalone CVRP).
 #![deny(missing_docs)]

@@ -195,6 +195,21 @@ impl Params for SisrParams {
 
 impl SisrRecreate {
     /// The sub-solver with `params`, or the first value out of range.
+    ///
+    /// ```
+    /// use nrr_heuristics::{SisrParams, SisrRecreate};
+    ///
+    /// let longer_strings = SisrRecreate::new(SisrParams {
+    ///     string_share: 0.5,
+    ///     ..SisrParams::default()
+    /// });
+    /// assert!(longer_strings.is_ok());
+    /// let bad = SisrRecreate::new(SisrParams {
+    ///     split_rate: 2.0,
+    ///     ..SisrParams::default()
+    /// });
+    /// assert_eq!(bad.unwrap_err().key, "split_rate");
+    /// ```
     pub fn new(params: SisrParams) -> Result<Self, ParamError> {
         params.validate()?;
         Ok(Self { params })

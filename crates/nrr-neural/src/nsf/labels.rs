@@ -139,9 +139,12 @@ impl<'a> LabellingScorer<'a> {
         features: Vec<f32>,
         inner_scores: &[f64],
     ) -> Result<(), LabelError> {
+        // Cut at the run's progress, as the engine cuts the SGs it recreates, so a recreate
+        // that adapts to it (SISR's warm-up and run cooling) labels with the budget and the
+        // temperatures the run's own recreate has at this point.
         let batch: Vec<SubProblem> = subgraphs
             .iter()
-            .map(|g| SubProblem::new(problem, state, g))
+            .map(|g| SubProblem::new(problem, state, g).with_progress(context.progress))
             .collect();
         let mut rng = SolverRng::seed_from_u64(self.seed ^ context.iteration.wrapping_mul(0x9e37));
         let solutions = self
