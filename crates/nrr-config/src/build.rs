@@ -295,7 +295,10 @@ mod tests {
             alternative,
             AlternativeConfig::new(
                 Construction::Sweep(SweepParams::default()),
-                AlternativeParams { within: 0.5 }
+                AlternativeParams {
+                    within: 0.5,
+                    ..AlternativeParams::default()
+                }
             )
         );
         let sa = build_acceptance(&AcceptanceConfig::default()).unwrap();

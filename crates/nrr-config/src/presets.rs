@@ -199,6 +199,7 @@ impl Preset {
                         Construction::Sweep(SweepParams::default()),
                         AlternativeParams {
                             within: NRR_HEURISTIC_SWEEP_WITHIN,
+                            ..AlternativeParams::default()
                         },
                     )),
                     ..savings

@@ -29,7 +29,7 @@ use serde::{Deserialize, Serialize};
 /// use rand::SeedableRng;
 ///
 /// let problem = Problem::new(nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap());
-/// let within = AlternativeParams { within: 0.5 };
+/// let within = AlternativeParams { within: 0.5, ..Default::default() };
 /// let mut init = Alternative::new(Savings::default(), Sweep::default(), within).unwrap();
 /// assert_eq!(init.name(), "savings|sweep");
 /// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
@@ -50,11 +50,21 @@ pub struct AlternativeParams {
     /// The alternative is kept while it costs at most this fraction more than the first
     /// solution, >= 0 (default 0: only if no costlier).
     pub within: f64,
+    /// The alternative is built only on instances of at most this many customers, >= 1
+    /// (default: on every instance). Above it the first solution is returned without building
+    /// the alternative, whose time can outweigh what it gives: on a generated 100,000-customer
+    /// instance nrr-heuristic's sweep alternative and its local search took ~66 s and lost to
+    /// the savings start (`docs/results/gen100k-radial`).
+    pub max_customers: Option<usize>,
 }
 
 impl Params for AlternativeParams {
     fn check(&self, c: &mut Check) -> Result<(), ParamError> {
-        c.non_negative("within", self.within)
+        c.non_negative("within", self.within)?;
+        match self.max_customers {
+            Some(n) => c.at_least("max_customers", n as u64, 1),
+            None => Ok(()),
+        }
     }
 }
 
@@ -84,7 +94,11 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
     ) -> Result<Solution, StrategyError> {
         let first = self.init.initial(problem, rng)?;
         let inst = problem.instance();
-        if first.validate(inst).is_err() {
+        let too_large = self
+            .params
+            .max_customers
+            .is_some_and(|max| inst.num_customers() > max);
+        if too_large || first.validate(inst).is_err() {
             return Ok(first);
         }
         let Ok(other) = self.alternative.initial(problem, &mut rng.clone()) else {
@@ -187,7 +201,10 @@ mod tests {
 
     /// The parameters keeping the alternative up to `fraction` costlier.
     fn within(fraction: f64) -> AlternativeParams {
-        AlternativeParams { within: fraction }
+        AlternativeParams {
+            within: fraction,
+            ..AlternativeParams::default()
+        }
     }
     use crate::{Improved, Savings, Sweep};
     use nrr_core::{ExplicitMatrix, Instance};
@@ -227,6 +244,20 @@ mod tests {
         )
         .unwrap();
         assert_eq!(run(&mut short, &problem, &mut rng()), savings);
+
+        // Not built above `max_customers` (X-n101-k25 has 100), built up to it.
+        let capped = |max| AlternativeParams {
+            max_customers: Some(max),
+            ..within(ratio - 1.0 + 1e-9)
+        };
+        let mut small_only =
+            Alternative::new(Savings::default(), Sweep::default(), capped(99)).unwrap();
+        assert_eq!(run(&mut small_only, &problem, &mut rng()), savings);
+        let mut up_to =
+            Alternative::new(Savings::default(), Sweep::default(), capped(100)).unwrap();
+        assert_eq!(run(&mut up_to, &problem, &mut rng()), sweep);
+        let zero = Alternative::new(Savings::default(), Sweep::default(), capped(0));
+        assert_eq!(zero.err().unwrap().key, "max_customers");
     }
 
     #[test]
