@@ -55,6 +55,7 @@ pub struct AlternativeParams {
     /// the alternative, whose time can outweigh what it gives: on a generated 100,000-customer
     /// instance nrr-heuristic's sweep alternative and its local search took ~66 s and lost to
     /// the savings start (`docs/results/gen100k-radial`).
+    #[serde(skip_serializing_if = "Option::is_none")]
     pub max_customers: Option<usize>,
 }
 
