@@ -40,7 +40,7 @@ fn uniform(n: usize) -> Problem {
 
 fn savings_solution(problem: &Problem) -> Solution {
     Savings::default()
-        .initial(problem, &mut rng())
+        .initial(problem, &nrr_core::Halt::never(), &mut rng())
         .expect("savings")
 }
 

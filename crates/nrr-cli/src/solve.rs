@@ -82,10 +82,23 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     };
     let spec = RunSpec::resolve(&args.config, stop, args.seed)?;
     check_outputs(&args)?;
+    // A stop signal before the engine starts ends the command here: no solution exists yet.
+    let stopped = |phase: &str| -> anyhow::Result<()> {
+        if interrupted.load(Ordering::Relaxed) {
+            bail!(
+                "stopped by a signal while {phase} {}, before a first solution existed: \
+                 nothing written",
+                args.instance.display()
+            );
+        }
+        Ok(())
+    };
     let instance = nrr_data::read_vrp(&args.instance)?;
+    stopped("reading")?;
     let bks = nrr_data::find_bks(&args.instance)
         .with_context(|| format!("looking up the BKS of {}", args.instance.display()))?;
     let problem = Problem::new(instance);
+    stopped("preparing the neighbour lists of")?;
 
     let setup = started.elapsed();
     let stop = spec.stop.stop(setup, Some(interrupted.clone()));

@@ -18,7 +18,7 @@ pub fn construct<'a>(
     let start = Instant::now();
     let mut rng = SolverRng::seed_from_u64(seed);
     let solution = init
-        .initial(problem, &mut rng)
+        .initial(problem, &crate::Halt::never(), &mut rng)
         .map_err(|source| EngineError::Strategy {
             stage: "init",
             name: init.name().to_string(),

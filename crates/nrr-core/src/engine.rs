@@ -4,7 +4,7 @@ use crate::observer::{Event, Observer, Trajectory};
 use crate::params::{Check, ParamError, Params};
 use crate::solution::{Solution, SolutionError, route_cost};
 use crate::state::{Problem, WorkingSolution};
-use crate::stop::Stop;
+use crate::stop::{Halt, Stop};
 use crate::strategy::{
     AcceptContext, Acceptance, InitialSolution, Keep, Recreate, ScoreContext, Scorer, Selector,
     SolverRng, StrategyError, SubGraphBuilder,
@@ -400,7 +400,8 @@ impl<'a> Run<'a> {
             Some(s) => s,
             None => {
                 let init = self.init.as_mut().ok_or(EngineError::Missing("init"))?;
-                init.initial(self.problem, &mut self.rng)
+                let halt = Halt::new(&self.stop, self.start);
+                init.initial(self.problem, &halt, &mut self.rng)
                     .map_err(|source| failed("init", init.name(), source))?
             }
         };

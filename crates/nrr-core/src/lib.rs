@@ -36,7 +36,7 @@ pub use neighbours::NeighbourLists;
 pub use observer::{Event, Observer, Trajectory, TrajectoryPoint};
 pub use solution::{Route, Solution, SolutionError, route_cost, route_load};
 pub use state::{Problem, Tour, TourId, WorkingSolution};
-pub use stop::Stop;
+pub use stop::{Halt, Stop};
 pub use strategy::{
     AcceptContext, Acceptance, InitialSolution, Keep, Recreate, ScoreContext, Scorer, Selection,
     Selector, SolverRng, StrategyError, SubGraphBuilder,

@@ -2,7 +2,7 @@
 
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 /// A stopping rule, checked before every iteration.
 ///
@@ -123,5 +123,62 @@ impl Stop {
             Stop::TargetCost(_) => false,
             Stop::AnyOf(rules) => rules.iter().any(Stop::is_bounded),
         }
+    }
+}
+
+/// What a long step before or inside an iteration checks to end early: the wall-time limit and
+/// the interrupt flags of a run's [`Stop`], from the run's start (an iteration or a target cost
+/// limit does not apply before there is a solution). The engine hands one to
+/// [`InitialSolution::initial`](crate::InitialSolution::initial).
+///
+/// ```
+/// use std::sync::Arc;
+/// use std::sync::atomic::{AtomicBool, Ordering};
+/// use std::time::{Duration, Instant};
+/// use nrr_core::{Halt, Stop};
+///
+/// let flag = Arc::new(AtomicBool::new(false));
+/// let stop = Stop::any([Stop::Iterations(10), Stop::Interrupt(flag.clone())]);
+/// let halt = Halt::new(&stop, Instant::now());
+/// assert!(!halt.is_due(), "iterations do not halt a construction");
+/// flag.store(true, Ordering::Relaxed);
+/// assert!(halt.is_due());
+/// assert!(Halt::new(&Stop::Time(Duration::ZERO), Instant::now()).is_due());
+/// assert!(!Halt::never().is_due());
+/// ```
+#[derive(Debug, Clone, Default)]
+pub struct Halt {
+    deadline: Option<Instant>,
+    flags: Vec<Arc<AtomicBool>>,
+}
+
+impl Halt {
+    /// Never due (a step outside a run, or a run bounded by iterations only).
+    pub fn never() -> Self {
+        Self::default()
+    }
+
+    /// Due once the shortest time limit of `stop`, counted from `started`, has passed or one
+    /// of its interrupt flags is set.
+    pub fn new(stop: &Stop, started: Instant) -> Self {
+        fn flags(stop: &Stop, out: &mut Vec<Arc<AtomicBool>>) {
+            match stop {
+                Stop::Interrupt(flag) => out.push(flag.clone()),
+                Stop::AnyOf(rules) => rules.iter().for_each(|r| flags(r, out)),
+                Stop::Time(_) | Stop::Iterations(_) | Stop::TargetCost(_) => {}
+            }
+        }
+        let mut halt = Self {
+            deadline: stop.time_limit().and_then(|t| started.checked_add(t)),
+            flags: Vec::new(),
+        };
+        flags(stop, &mut halt.flags);
+        halt
+    }
+
+    /// Whether the step should end now, returning what it has.
+    pub fn is_due(&self) -> bool {
+        self.flags.iter().any(|f| f.load(Ordering::Relaxed))
+            || self.deadline.is_some_and(|d| Instant::now() >= d)
     }
 }

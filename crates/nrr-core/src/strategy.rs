@@ -10,6 +10,7 @@
 
 use crate::solution::Solution;
 use crate::state::{Problem, WorkingSolution};
+use crate::stop::Halt;
 use crate::subgraph::{SubGraph, SubProblem};
 use std::time::Instant;
 
@@ -25,9 +26,15 @@ pub trait InitialSolution: Send {
     fn name(&self) -> &str;
 
     /// Returns a feasible solution of `problem` (the engine validates it).
+    ///
+    /// A builder that can take long (a million customers) checks `halt` about every second or
+    /// more often and, once it is due, returns the best complete solution it has (the routes
+    /// merged so far, a local search's current solution), or an error where it has none: the
+    /// run's time limit and stop signals then hold in this phase too.
     fn initial(
         &mut self,
         problem: &Problem,
+        halt: &Halt,
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError>;
 }
@@ -206,7 +213,12 @@ macro_rules! forward {
 }
 
 forward!(InitialSolution {
-    fn initial(&mut self, problem: &Problem, rng: &mut SolverRng) -> Result<Solution, StrategyError>;
+    fn initial(
+        &mut self,
+        problem: &Problem,
+        halt: &Halt,
+        rng: &mut SolverRng
+    ) -> Result<Solution, StrategyError>;
 });
 forward!(SubGraphBuilder {
     fn build(

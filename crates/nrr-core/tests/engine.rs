@@ -35,7 +35,12 @@ impl InitialSolution for Singletons {
     fn name(&self) -> &str {
         "singletons"
     }
-    fn initial(&mut self, p: &Problem, _: &mut SolverRng) -> Result<Solution, StrategyError> {
+    fn initial(
+        &mut self,
+        p: &Problem,
+        _: &nrr_core::Halt,
+        _: &mut SolverRng,
+    ) -> Result<Solution, StrategyError> {
         Ok(Solution::new(
             p.instance().customers().map(|c| vec![c]).collect(),
         ))

@@ -38,7 +38,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     );
 
     let t = Instant::now();
-    let sol = Savings::default().initial(&problem, &mut rng)?;
+    let sol = Savings::default().initial(&problem, &nrr_core::Halt::never(), &mut rng)?;
     let savings_time = t.elapsed().as_secs_f64();
     sol.validate(problem.instance())?;
     println!(
@@ -81,7 +81,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     }
 
     let t = Instant::now();
-    let sol = Sweep::default().initial(&problem, &mut rng)?;
+    let sol = Sweep::default().initial(&problem, &nrr_core::Halt::never(), &mut rng)?;
     let sweep_time = t.elapsed().as_secs_f64();
     sol.validate(problem.instance())?;
     println!(

@@ -11,7 +11,7 @@
 //! starting from the petals gave 1.3 % instead of 2.4 % on Leuven2 at 60 s (mean of 3 seeds).
 
 use nrr_core::params::{Check, ParamError, Params};
-use nrr_core::{InitialSolution, Problem, Solution, SolverRng, StrategyError};
+use nrr_core::{Halt, InitialSolution, Problem, Solution, SolverRng, StrategyError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -32,7 +32,7 @@ use serde::{Deserialize, Serialize};
 /// let within = AlternativeParams { within: 0.5, ..Default::default() };
 /// let mut init = Alternative::new(Savings::default(), Sweep::default(), within).unwrap();
 /// assert_eq!(init.name(), "savings|sweep");
-/// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
+/// let s = init.initial(&problem, &nrr_core::Halt::never(), &mut SolverRng::seed_from_u64(1)).unwrap();
 /// s.validate(problem.instance()).unwrap();
 /// ```
 #[derive(Debug, Clone)]
@@ -91,18 +91,19 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
     fn initial(
         &mut self,
         problem: &Problem,
+        halt: &Halt,
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
-        let first = self.init.initial(problem, rng)?;
+        let first = self.init.initial(problem, halt, rng)?;
         let inst = problem.instance();
         let too_large = self
             .params
             .max_customers
             .is_some_and(|max| inst.num_customers() > max);
-        if too_large || first.validate(inst).is_err() {
+        if too_large || halt.is_due() || first.validate(inst).is_err() {
             return Ok(first);
         }
-        let Ok(other) = self.alternative.initial(problem, &mut rng.clone()) else {
+        let Ok(other) = self.alternative.initial(problem, halt, &mut rng.clone()) else {
             return Ok(first);
         };
         let keep_other = other.validate(inst).is_ok()
@@ -132,7 +133,7 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
 ///     Box::new(Savings::new(SavingsParams { mu: RadialWeights::One(1.0), ..Default::default() })?),
 /// ]);
 /// assert_eq!(init.name(), "cheapest(savings,savings)");
-/// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
+/// let s = init.initial(&problem, &nrr_core::Halt::never(), &mut SolverRng::seed_from_u64(1)).unwrap();
 /// s.validate(problem.instance()).unwrap();
 /// # Ok::<(), nrr_core::params::ParamError>(())
 /// ```
@@ -170,6 +171,7 @@ impl InitialSolution for Cheapest {
     fn initial(
         &mut self,
         problem: &Problem,
+        halt: &Halt,
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
         let origin = rng.clone();
@@ -178,7 +180,7 @@ impl InitialSolution for Cheapest {
             .par_iter_mut()
             .map(|start| {
                 let mut own = origin.clone();
-                (start.initial(problem, &mut own), own)
+                (start.initial(problem, halt, &mut own), own)
             })
             .collect();
         let inst = problem.instance();
@@ -216,7 +218,7 @@ mod tests {
     }
 
     fn run(init: &mut impl InitialSolution, problem: &Problem, rng: &mut SolverRng) -> Solution {
-        init.initial(problem, rng).unwrap()
+        init.initial(problem, &Halt::never(), rng).unwrap()
     }
 
     #[test]
@@ -306,7 +308,11 @@ mod tests {
         let s = run(&mut init, &matrix, &mut rng());
         assert_eq!(s, run(&mut Savings::default(), &matrix, &mut rng()));
         let mut failing = Cheapest::new(vec![Box::new(Sweep::default())]);
-        assert!(failing.initial(&matrix, &mut rng()).is_err());
+        assert!(
+            failing
+                .initial(&matrix, &nrr_core::Halt::never(), &mut rng())
+                .is_err()
+        );
     }
 
     #[test]

@@ -17,7 +17,9 @@
 use crate::GranularSearch;
 use crate::recreate::{Distances, InstanceDistances};
 use nrr_core::params::{Check, ParamError, Params};
-use nrr_core::{InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError, route_load};
+use nrr_core::{
+    Halt, InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError, route_load,
+};
 use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
 
@@ -47,7 +49,7 @@ const ROUTES_TRIED: usize = 3;
 /// let problem = Problem::new(nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap());
 /// let mut init = FewerRoutes::new(Savings::default(), FewerRoutesParams::default()).unwrap();
 /// assert_eq!(init.name(), "savings+fleet");
-/// let s = init.initial(&problem, &mut SolverRng::seed_from_u64(1)).unwrap();
+/// let s = init.initial(&problem, &nrr_core::Halt::never(), &mut SolverRng::seed_from_u64(1)).unwrap();
 /// s.validate(problem.instance()).unwrap();
 /// assert!(s.routes().len() >= 25);
 /// ```
@@ -117,9 +119,10 @@ impl<I: InitialSolution> InitialSolution for FewerRoutes<I> {
     fn initial(
         &mut self,
         problem: &Problem,
+        halt: &Halt,
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
-        let start = self.init.initial(problem, rng)?;
+        let start = self.init.initial(problem, halt, rng)?;
         let inst = problem.instance();
         // An infeasible start is left for the engine to report under the init's name.
         if start.validate(inst).is_err() {
@@ -135,11 +138,11 @@ impl<I: InitialSolution> InitialSolution for FewerRoutes<I> {
         // wherever the reduction keeps nothing.
         let rng = &mut rng.clone();
         let mut best = start;
-        while best.routes().len() > bound {
+        while best.routes().len() > bound && !halt.is_due() {
             let Some(fewer) = remove_a_route(problem, &best, steps, rng) else {
                 break;
             };
-            let fewer = self.search.improve(problem, &fewer, rng);
+            let fewer = self.search.improve(problem, &fewer, halt, rng);
             let cost = fewer.cost(inst);
             if cost >= limit {
                 break;
@@ -347,7 +350,12 @@ mod tests {
         fn name(&self) -> &str {
             "singletons"
         }
-        fn initial(&mut self, p: &Problem, _: &mut SolverRng) -> Result<Solution, StrategyError> {
+        fn initial(
+            &mut self,
+            p: &Problem,
+            _: &nrr_core::Halt,
+            _: &mut SolverRng,
+        ) -> Result<Solution, StrategyError> {
             let n = p.instance().num_customers() as NodeId;
             Ok(Solution::new((1..=n).map(|c| vec![c]).collect()))
         }
@@ -380,7 +388,11 @@ mod tests {
         let run = |seed| {
             FewerRoutes::new(Singletons, FewerRoutesParams::default())
                 .unwrap()
-                .initial(&problem, &mut SolverRng::seed_from_u64(seed))
+                .initial(
+                    &problem,
+                    &nrr_core::Halt::never(),
+                    &mut SolverRng::seed_from_u64(seed),
+                )
                 .unwrap()
         };
         let s = run(3);
@@ -389,7 +401,7 @@ mod tests {
         let mut rng = SolverRng::seed_from_u64(5);
         FewerRoutes::new(Singletons, FewerRoutesParams::default())
             .unwrap()
-            .initial(&problem, &mut rng)
+            .initial(&problem, &nrr_core::Halt::never(), &mut rng)
             .unwrap();
         assert_eq!(
             rng.random::<u64>(),
@@ -403,7 +415,11 @@ mod tests {
         );
         assert_eq!(s, run(3));
         let singletons = Singletons
-            .initial(&problem, &mut SolverRng::seed_from_u64(0))
+            .initial(
+                &problem,
+                &nrr_core::Halt::never(),
+                &mut SolverRng::seed_from_u64(0),
+            )
             .unwrap();
         assert!(s.cost(inst) < singletons.cost(inst));
     }

@@ -4,7 +4,7 @@
 
 use crate::recreate::{InstanceDistances, LocalSearch, Plan};
 use nrr_core::params::{Check, ParamError, Params};
-use nrr_core::{InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError};
+use nrr_core::{Halt, InitialSolution, NodeId, Problem, Solution, SolverRng, StrategyError};
 use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
 
@@ -18,7 +18,7 @@ use serde::{Deserialize, Serialize};
 /// rng; never returns a costlier solution than it was given.
 ///
 /// ```
-/// use nrr_core::{Problem, SolverRng};
+/// use nrr_core::{Halt, Problem, SolverRng};
 /// use nrr_heuristics::{GranularSearch, Sweep};
 /// use nrr_core::InitialSolution;
 /// use rand::SeedableRng;
@@ -26,8 +26,8 @@ use serde::{Deserialize, Serialize};
 /// let inst = nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap();
 /// let problem = Problem::new(inst);
 /// let mut rng = SolverRng::seed_from_u64(1);
-/// let start = Sweep::default().initial(&problem, &mut rng).unwrap();
-/// let better = GranularSearch::default().improve(&problem, &start, &mut rng);
+/// let start = Sweep::default().initial(&problem, &Halt::never(), &mut rng).unwrap();
+/// let better = GranularSearch::default().improve(&problem, &start, &Halt::never(), &mut rng);
 /// better.validate(problem.instance()).unwrap();
 /// assert!(better.cost(problem.instance()) < start.cost(problem.instance()));
 /// ```
@@ -79,8 +79,18 @@ impl GranularSearch {
     }
 
     /// A locally optimal solution reached from `solution` (a feasible solution of `problem`),
-    /// never costlier than it.
-    pub fn improve(&self, problem: &Problem, solution: &Solution, rng: &mut SolverRng) -> Solution {
+    /// never costlier than it; where `halt` falls due first, the solution reached by then (the
+    /// search looks at it every few hundred customers).
+    pub fn improve(
+        &self,
+        problem: &Problem,
+        solution: &Solution,
+        halt: &Halt,
+        rng: &mut SolverRng,
+    ) -> Solution {
+        if halt.is_due() {
+            return solution.clone();
+        }
         let inst = problem.instance();
         let d = InstanceDistances::new(inst);
         let lists = self.lists(problem);
@@ -91,7 +101,7 @@ impl GranularSearch {
         let mut ls = LocalSearch::new(&d, &lists, self.params.neighbours);
         // A queue round ends when no queued customer had a move left; moves that a load
         // change elsewhere made feasible are found by the next round over everybody.
-        while ls.run_queue(&mut plan, &order) > 0 {}
+        while !halt.is_due() && ls.run_queue(&mut plan, &order, halt) > 0 {}
         if plan.cost < before {
             plan.to_solution()
         } else {
@@ -141,14 +151,15 @@ impl<I: InitialSolution> InitialSolution for Improved<I> {
     fn initial(
         &mut self,
         problem: &Problem,
+        halt: &Halt,
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
-        let start = self.init.initial(problem, rng)?;
+        let start = self.init.initial(problem, halt, rng)?;
         // An infeasible start is left for the engine to report under the init's name.
         if start.validate(problem.instance()).is_err() {
             return Ok(start);
         }
-        Ok(self.search.improve(problem, &start, rng))
+        Ok(self.search.improve(problem, &start, halt, rng))
     }
 }
 
@@ -163,17 +174,27 @@ mod tests {
         let inst = nrr_data::read_vrp("../../data/X-n101-k25.vrp".as_ref()).unwrap();
         let problem = Problem::new(inst);
         let mut rng = SolverRng::seed_from_u64(3);
-        let start = Savings::default().initial(&problem, &mut rng).unwrap();
-        let a =
-            GranularSearch::default().improve(&problem, &start, &mut SolverRng::seed_from_u64(7));
-        let b =
-            GranularSearch::default().improve(&problem, &start, &mut SolverRng::seed_from_u64(7));
+        let start = Savings::default()
+            .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+            .unwrap();
+        let a = GranularSearch::default().improve(
+            &problem,
+            &start,
+            &Halt::never(),
+            &mut SolverRng::seed_from_u64(7),
+        );
+        let b = GranularSearch::default().improve(
+            &problem,
+            &start,
+            &Halt::never(),
+            &mut SolverRng::seed_from_u64(7),
+        );
         assert_eq!(a, b);
         a.validate(problem.instance()).unwrap();
         let inst = problem.instance();
         assert!(a.cost(inst) <= start.cost(inst));
         // Its result is a local optimum: running it again changes nothing.
-        let again = GranularSearch::default().improve(&problem, &a, &mut rng);
+        let again = GranularSearch::default().improve(&problem, &a, &Halt::never(), &mut rng);
         assert_eq!(again, a);
     }
 }

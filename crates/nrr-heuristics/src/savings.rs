@@ -2,7 +2,7 @@
 
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
-    DEPOT, InitialSolution, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
+    DEPOT, Halt, InitialSolution, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
 };
 use rayon::slice::ParallelSliceMut;
 use serde::{Deserialize, Serialize};
@@ -34,7 +34,7 @@ use serde::{Deserialize, Serialize};
 /// let coords = (0..=6).map(|i| Point2::new((i % 3) as f64, (i / 3) as f64)).collect();
 /// let inst = Instance::new("s", coords, vec![0, 1, 1, 1, 1, 1, 1], 3, Metric::Euclidean)?;
 /// let problem = Problem::new(inst);
-/// let sol = Savings::default().initial(&problem, &mut SolverRng::seed_from_u64(0))?;
+/// let sol = Savings::default().initial(&problem, &nrr_core::Halt::never(), &mut SolverRng::seed_from_u64(0))?;
 /// sol.validate(problem.instance())?;
 /// assert_eq!(sol.num_routes(), 2);
 /// # Ok::<(), Box<dyn std::error::Error + Send + Sync>>(())
@@ -134,21 +134,34 @@ impl Savings {
 
     /// The routes of the savings solution of `problem` (the cheapest over the radial weights).
     pub fn routes(&self, problem: &Problem) -> Vec<Route> {
+        self.routes_until(problem, &Halt::never())
+    }
+
+    /// [`Self::routes`] until `halt` is due: then the routes merged so far (every customer not
+    /// yet merged alone on its route, a complete solution), the radial weights after the first
+    /// left out. Pairs are gathered and merged with a look at `halt` every
+    /// [`HALT_CHECK_CUSTOMERS`] customers and [`HALT_CHECK_PAIRS`] pairs.
+    fn routes_until(&self, problem: &Problem, halt: &Halt) -> Vec<Route> {
         let inst = problem.instance();
         let cost = |routes: &Vec<Route>| -> f64 {
             routes.iter().map(|r| nrr_core::route_cost(inst, r)).sum()
         };
-        self.params
-            .mu
-            .values()
-            .into_iter()
-            .map(|mu| merge_routes(problem, &self.sorted_pairs(problem, mu)))
-            .min_by(|a, b| cost(a).total_cmp(&cost(b)))
-            .unwrap_or_default()
+        let mut best: Option<(f64, Vec<Route>)> = None;
+        for mu in self.params.mu.values() {
+            if best.is_some() && halt.is_due() {
+                break;
+            }
+            let routes = merge_routes(problem, &self.sorted_pairs(problem, mu, halt), halt);
+            let c = cost(&routes);
+            if best.as_ref().is_none_or(|(b, _)| c < *b) {
+                best = Some((c, routes));
+            }
+        }
+        best.map(|(_, routes)| routes).unwrap_or_default()
     }
 
     /// Candidate pairs `(i, j)` with `i < j` and a saving of at least 0, best first.
-    fn sorted_pairs(&self, problem: &Problem, mu: f64) -> Vec<(f64, NodeId, NodeId)> {
+    fn sorted_pairs(&self, problem: &Problem, mu: f64, halt: &Halt) -> Vec<(f64, NodeId, NodeId)> {
         let inst = problem.instance();
         if inst.num_customers() < 2 {
             // Nothing to pair (and nrr-core's lists for n = 1 have no entry for customer 1).
@@ -158,6 +171,9 @@ impl Savings {
         let k = self.params.neighbours.unwrap_or(lists.k()).min(lists.k());
         let mut pairs: Vec<(f64, NodeId, NodeId)> = Vec::with_capacity(inst.num_customers() * k);
         for i in inst.customers() {
+            if (i as usize).is_multiple_of(HALT_CHECK_CUSTOMERS) && halt.is_due() {
+                break;
+            }
             let di = inst.dist(DEPOT, i);
             for &j in &lists.of(i)[..k] {
                 if j == i || j == DEPOT {
@@ -186,6 +202,11 @@ impl Savings {
         pairs
     }
 }
+
+/// Customers whose candidate pairs are gathered between two looks at the [`Halt`].
+pub const HALT_CHECK_CUSTOMERS: usize = 4096;
+/// Candidate pairs merged between two looks at the [`Halt`].
+pub const HALT_CHECK_PAIRS: usize = 1 << 16;
 
 /// Union-find over customers with the load of each set at its root.
 struct Routes {
@@ -222,7 +243,7 @@ impl Routes {
 }
 
 /// Runs the parallel merge over the sorted pairs and extracts the routes.
-fn merge_routes(problem: &Problem, pairs: &[(f64, NodeId, NodeId)]) -> Vec<Route> {
+fn merge_routes(problem: &Problem, pairs: &[(f64, NodeId, NodeId)], halt: &Halt) -> Vec<Route> {
     let inst = problem.instance();
     let n = inst.num_customers();
     let capacity = inst.capacity() as u64;
@@ -231,7 +252,10 @@ fn merge_routes(problem: &Problem, pairs: &[(f64, NodeId, NodeId)]) -> Vec<Route
         load: inst.demands().iter().map(|&d| d as u64).collect(),
         adj: vec![[DEPOT; 2]; n + 1],
     };
-    for &(_, i, j) in pairs {
+    for (p, &(_, i, j)) in pairs.iter().enumerate() {
+        if p.is_multiple_of(HALT_CHECK_PAIRS) && halt.is_due() {
+            break;
+        }
         if !routes.is_end(i) || !routes.is_end(j) {
             continue;
         }
@@ -281,9 +305,10 @@ impl InitialSolution for Savings {
     fn initial(
         &mut self,
         problem: &Problem,
+        halt: &Halt,
         _rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
-        Ok(Solution::new(self.routes(problem)))
+        Ok(Solution::new(self.routes_until(problem, halt)))
     }
 }
 

@@ -2,8 +2,8 @@
 
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
-    DEPOT, InitialSolution, Instance, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
-    route_cost,
+    DEPOT, Halt, InitialSolution, Instance, NodeId, Problem, Route, Solution, SolverRng,
+    StrategyError, route_cost,
 };
 use serde::{Deserialize, Serialize};
 
@@ -201,6 +201,7 @@ impl InitialSolution for Sweep {
     fn initial(
         &mut self,
         problem: &Problem,
+        _halt: &Halt,
         _rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
         let n = problem.instance().num_customers();
@@ -258,8 +259,12 @@ mod tests {
             ..SweepParams::default()
         });
         let mut rng = SolverRng::seed_from_u64(0);
-        let a = sweep.initial(&problem, &mut rng).unwrap();
-        let b = sweep.initial(&problem, &mut rng).unwrap();
+        let a = sweep
+            .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+            .unwrap();
+        let b = sweep
+            .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+            .unwrap();
         a.validate(problem.instance()).unwrap();
         b.validate(problem.instance()).unwrap();
         assert_ne!(a, b);
@@ -284,7 +289,11 @@ mod tests {
         let m = ExplicitMatrix::from_lower_row(2, vec![1.0]).unwrap();
         let inst = Instance::from_matrix("m", m, vec![0, 1], 1).unwrap();
         let err = Sweep::default()
-            .initial(&Problem::new(inst), &mut SolverRng::seed_from_u64(0))
+            .initial(
+                &Problem::new(inst),
+                &nrr_core::Halt::never(),
+                &mut SolverRng::seed_from_u64(0),
+            )
             .unwrap_err();
         assert!(err.to_string().contains("coordinates"));
     }

@@ -126,7 +126,9 @@ fn savings_and_sweep_on_x_instances() {
     for name in X_INSTANCES {
         let problem = x_problem(name);
         let inst = problem.instance();
-        let savings = Savings::default().initial(&problem, &mut rng).unwrap();
+        let savings = Savings::default()
+            .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+            .unwrap();
         savings.validate(inst).unwrap();
         let gap = savings.cost(inst) / bks(name) - 1.0;
         eprintln!(
@@ -137,7 +139,9 @@ fn savings_and_sweep_on_x_instances() {
         assert!(gap < 0.10, "{name}: savings gap {gap}");
         let mut sweep = Sweep::default();
         for _ in 0..3 {
-            let s = sweep.initial(&problem, &mut rng).unwrap();
+            let s = sweep
+                .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+                .unwrap();
             s.validate(inst).unwrap();
             eprintln!("{name}: sweep {}", s.cost(inst));
         }
@@ -150,7 +154,9 @@ fn savings_and_sweep_on_x_instances() {
 fn scorers_give_one_score_per_sg() {
     let problem = x_problem("X-n502-k39");
     let mut rng = SolverRng::seed_from_u64(1);
-    let sol = Savings::default().initial(&problem, &mut rng).unwrap();
+    let sol = Savings::default()
+        .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+        .unwrap();
     let state = WorkingSolution::from_solution(problem.instance(), &sol);
     let sgs = TourKnn::default()
         .build(&problem, &state, &mut rng)
@@ -186,9 +192,15 @@ fn matrix_only_instance() {
         .map(|i| if i == 0 { 0 } else { 1 + i as u32 % 5 })
         .collect();
     let problem = Problem::new(Instance::from_matrix("m", matrix, demands, 12).unwrap());
-    let sol = Savings::default().initial(&problem, &mut rng).unwrap();
+    let sol = Savings::default()
+        .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+        .unwrap();
     sol.validate(problem.instance()).unwrap();
-    assert!(Sweep::default().initial(&problem, &mut rng).is_err());
+    assert!(
+        Sweep::default()
+            .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+            .is_err()
+    );
     let state = WorkingSolution::from_solution(problem.instance(), &sol);
     check_builders(&problem, &state, &mut rng);
 }
@@ -232,12 +244,12 @@ proptest! {
         let inst = problem.instance();
         let mut rng = SolverRng::seed_from_u64(seed);
         let params = SavingsParams { lambda, mu: RadialWeights::One(mu), ..SavingsParams::default() };
-        let savings = Savings::new(params).unwrap().initial(&problem, &mut rng).unwrap();
+        let savings = Savings::new(params).unwrap().initial(&problem, &nrr_core::Halt::never(), &mut rng).unwrap();
         prop_assert!(savings.validate(inst).is_ok());
         let mut sweep = Sweep::default();
         for direction in [SweepDirection::Both, SweepDirection::Forward, SweepDirection::Backward] {
             sweep = Sweep::new(SweepParams { direction, ..SweepParams::default() });
-            let s = sweep.initial(&problem, &mut rng).unwrap();
+            let s = sweep.initial(&problem, &nrr_core::Halt::never(), &mut rng).unwrap();
             prop_assert!(s.validate(inst).is_ok());
         }
         for sol in [savings, Solution::new(sweep.routes_from(inst, seed as usize).unwrap())] {
@@ -257,7 +269,9 @@ fn savings_30k_customers() {
     let problem = Problem::new(inst);
     let lists = t.elapsed();
     let mut rng = SolverRng::seed_from_u64(0);
-    let sol = Savings::default().initial(&problem, &mut rng).unwrap();
+    let sol = Savings::default()
+        .initial(&problem, &nrr_core::Halt::never(), &mut rng)
+        .unwrap();
     eprintln!(
         "30k: lists {:?}, savings {:?}, {} routes",
         lists,

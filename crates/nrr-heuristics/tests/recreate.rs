@@ -414,7 +414,12 @@ impl InitialSolution for Singletons {
     fn name(&self) -> &str {
         "singletons"
     }
-    fn initial(&mut self, problem: &Problem, _: &mut SolverRng) -> Result<Solution, StrategyError> {
+    fn initial(
+        &mut self,
+        problem: &Problem,
+        _: &nrr_core::Halt,
+        _: &mut SolverRng,
+    ) -> Result<Solution, StrategyError> {
         Ok(Solution::new(
             problem.instance().customers().map(|c| vec![c]).collect(),
         ))

@@ -64,7 +64,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
     let mut batch = Vec::new();
     for i in 0..count {
         let problem = Problem::new(generate(&config, i)?.instance);
-        let init = Savings::default().initial(&problem, &mut rng)?;
+        let init = Savings::default().initial(&problem, &nrr_core::Halt::never(), &mut rng)?;
         let state = WorkingSolution::from_solution(problem.instance(), &init);
         let all: Vec<TourId> = (0..state.tours().len()).collect();
         batch.push(SubProblem::new(

@@ -48,7 +48,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
 
     let problem = Problem::new(nrr_data::read_vrp(&instance)?);
     let mut rng = SolverRng::seed_from_u64(1);
-    let init = Savings::default().initial(&problem, &mut rng)?;
+    let init = Savings::default().initial(&problem, &nrr_core::Halt::never(), &mut rng)?;
     let state = WorkingSolution::from_solution(problem.instance(), &init);
     let graphs = SweepSubGraphs::new(SweepSgParams {
         target,

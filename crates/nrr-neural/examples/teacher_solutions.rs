@@ -75,7 +75,7 @@ fn main() -> Result<(), Box<dyn std::error::Error + Send + Sync>> {
             Problem::new(generate(config, i / 2)?.instance)
         };
         let inst = problem.instance();
-        let init = Savings::default().initial(&problem, &mut rng)?;
+        let init = Savings::default().initial(&problem, &nrr_core::Halt::never(), &mut rng)?;
         let state = WorkingSolution::from_solution(inst, &init);
         let all = (0..state.tours().len()).collect();
         let sub = SubProblem::new(&problem, &state, &SubGraph::new(&state, all));

@@ -33,7 +33,9 @@ fn sg_params() -> SweepSgParams {
 fn sgs_of(problem: &Problem, seed: u64) -> (WorkingSolution, Vec<SubGraph>) {
     use nrr_core::{InitialSolution, SubGraphBuilder};
     let mut rng = SolverRng::seed_from_u64(seed);
-    let sol = Savings::default().initial(problem, &mut rng).unwrap();
+    let sol = Savings::default()
+        .initial(problem, &nrr_core::Halt::never(), &mut rng)
+        .unwrap();
     let state = WorkingSolution::from_solution(problem.instance(), &sol);
     let sgs = SweepSubGraphs::new(sg_params())
         .unwrap()

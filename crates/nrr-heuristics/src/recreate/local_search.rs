@@ -7,7 +7,12 @@
 
 use super::matrix::Distances;
 use super::plan::Plan;
+use nrr_core::Halt;
 use std::collections::VecDeque;
+
+/// Customers taken from the work queue between two looks at the [`Halt`] (well under a
+/// millisecond of moves).
+pub const HALT_CHECK_EVERY: u64 = 256;
 
 /// Safety cap on improvement passes (a pass scans every customer's neighbours once).
 const MAX_PASSES: usize = 1000;
@@ -101,9 +106,10 @@ impl<'a, D: Distances> LocalSearch<'a, D> {
     /// order of `seeds` (duplicates ignored); after every applied move the customers whose
     /// edges it changed are queued again. Ends when the queue is empty: no queued customer had
     /// an improving move when it was last scanned (a move of another customer that only became
-    /// feasible through a load change elsewhere may remain). Returns the number of moves
-    /// applied; the plan's cost is recomputed.
-    pub fn run_queue(&mut self, plan: &mut Plan, seeds: &[u32]) -> u64 {
+    /// feasible through a load change elsewhere may remain), or when `halt` is due (checked
+    /// every [`HALT_CHECK_EVERY`] customers taken). Returns the number of moves applied; the
+    /// plan's cost is recomputed.
+    pub fn run_queue(&mut self, plan: &mut Plan, seeds: &[u32], halt: &Halt) -> u64 {
         self.refresh_all(plan);
         let mut queued = vec![false; self.m.num_nodes()];
         let mut queue = VecDeque::with_capacity(seeds.len());
@@ -117,7 +123,12 @@ impl<'a, D: Distances> LocalSearch<'a, D> {
             push(&mut queue, &mut queued, c);
         }
         let mut moves = 0;
+        let mut taken = 0u64;
         while let Some(u) = queue.pop_front() {
+            taken += 1;
+            if taken.is_multiple_of(HALT_CHECK_EVERY) && halt.is_due() {
+                break;
+            }
             queued[u as usize] = false;
             let nb = &self.neighbours[u as usize - 1];
             for &v in &nb[..self.k.min(nb.len())] {
@@ -377,7 +388,7 @@ mod tests {
             let before = plan.cost;
             let order: Vec<u32> = (1..=60).collect();
             let mut ls = LocalSearch::new(&d, &nb, 10);
-            let moves = ls.run_queue(&mut plan, &order);
+            let moves = ls.run_queue(&mut plan, &order, &Halt::never());
             assert!(moves > 0 && plan.cost < before);
             let sol = plan.to_solution();
             sol.validate(&inst).unwrap();
@@ -388,7 +399,7 @@ mod tests {
             assert!(again.cost <= plan.cost && again.cost > 0.97 * plan.cost);
             // A queue of nobody changes nothing.
             let mut same = plan.clone();
-            assert_eq!(ls.run_queue(&mut same, &[]), 0);
+            assert_eq!(ls.run_queue(&mut same, &[], &Halt::never()), 0);
             assert_eq!(same.routes, plan.routes);
         }
     }
