@@ -52,14 +52,16 @@ fn sigterm_stops_early_and_still_writes_the_best_solution() {
 
 #[test]
 fn a_second_signal_ends_the_process_at_once() {
-    // A 20,000-customer instance keeps the process busy for seconds before its first stop
-    // check (reading, neighbour lists, the savings construction), so the second signal comes
-    // while the first one is still pending.
+    // The neighbour lists of a 200,000-customer instance keep the process busy for seconds
+    // before its first stop check after reading (the construction checks its stop, the
+    // neighbour lists do not yet), so the second signal comes while the first one is pending.
     let dir = tempfile::tempdir().unwrap();
-    let vrp = generate_mixed(dir.path(), 20_000);
+    let vrp = generate_mixed(dir.path(), 200_000);
     let sol = dir.path().join("never.sol");
     let mut child = spawn_solve(&vrp, &["--out", sol.to_str().unwrap()]);
-    std::thread::sleep(Duration::from_millis(300));
+    // Long enough for the handlers to be installed however busy the machine (a signal before
+    // that kills the process by default), well inside the neighbour lists.
+    std::thread::sleep(Duration::from_millis(1000));
     send_signal(&child, "TERM");
     std::thread::sleep(Duration::from_millis(300));
     assert!(
