@@ -63,6 +63,12 @@ fn sigterm_while_a_large_instance_is_constructed_writes_a_complete_solution() {
     let after = start.elapsed();
     let summary = check_written(&vrp, &sol, &out);
     assert_eq!(summary["interrupted"], true);
-    assert_eq!(summary["iterations"], 0, "still constructing when the signal came");
-    assert!(after < Duration::from_secs(20), "{after:?} after the signal");
+    assert_eq!(
+        summary["iterations"], 0,
+        "still constructing when the signal came"
+    );
+    assert!(
+        after < Duration::from_secs(20),
+        "{after:?} after the signal"
+    );
 }
