@@ -2,6 +2,7 @@
 
 use crate::instance::{Instance, NodeId};
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
 use std::num::NonZero;
 
 /// For every node (depot included), its `k` nearest customers other than itself, closest first.
@@ -26,6 +27,9 @@ pub struct NeighbourLists {
     flat: Vec<NodeId>,
 }
 
+/// Nodes whose lists one parallel task builds.
+const QUERY_BLOCK: usize = 4096;
+
 impl NeighbourLists {
     /// Builds the lists; `k` is capped at `n - 1` (every other customer), so a one-customer
     /// instance has empty lists.
@@ -39,21 +43,34 @@ impl NeighbourLists {
         if inst.has_coordinates() {
             let points: Vec<[f64; 2]> = inst.coords()[1..].iter().map(|p| [p.x, p.y]).collect();
             let tree: ImmutableKdTree<f64, 2> = ImmutableKdTree::new_from_slice(&points);
-            let mut found: Vec<(f64, NodeId)> = Vec::with_capacity(k + 1);
-            for node in 0..=n as NodeId {
-                let p = inst.coord(node);
-                let want = NonZero::new((k + 1).min(n)).expect("n >= 1");
-                found.clear();
-                found.extend(
-                    tree.nearest_n::<SquaredEuclidean>(&[p.x, p.y], want)
-                        .into_iter()
-                        .map(|nn| (nn.distance, nn.item as NodeId + 1))
-                        .filter(|&(_, c)| c != node),
-                );
-                // Sorted by distance then id; which of several equidistant customers make the
-                // cut at the k-th place is the tree's (deterministic) choice.
-                found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
-                flat.extend(found.iter().take(k).map(|&(_, c)| c));
+            let want = NonZero::new((k + 1).min(n)).expect("n >= 1");
+            // Blocks of nodes queried in parallel and concatenated in node order: the lists
+            // do not depend on the thread count.
+            let nodes: Vec<NodeId> = (0..=n as NodeId).collect();
+            let blocks: Vec<Vec<NodeId>> = nodes
+                .par_chunks(QUERY_BLOCK)
+                .map(|block| {
+                    let mut lists = Vec::with_capacity(block.len() * k);
+                    let mut found: Vec<(f64, NodeId)> = Vec::with_capacity(k + 1);
+                    for &node in block {
+                        let p = inst.coord(node);
+                        found.clear();
+                        found.extend(
+                            tree.nearest_n::<SquaredEuclidean>(&[p.x, p.y], want)
+                                .into_iter()
+                                .map(|nn| (nn.distance, nn.item as NodeId + 1))
+                                .filter(|&(_, c)| c != node),
+                        );
+                        // Sorted by distance then id; which of several equidistant customers
+                        // make the cut at the k-th place is the tree's (deterministic) choice.
+                        found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+                        lists.extend(found.iter().take(k).map(|&(_, c)| c));
+                    }
+                    lists
+                })
+                .collect();
+            for block in blocks {
+                flat.extend(block);
             }
         } else {
             let mut found: Vec<(f64, NodeId)> = Vec::with_capacity(n);
