@@ -426,7 +426,7 @@ impl Instance {
         match &self.metric {
             Metric::RoundedEuclidean => {
                 let (p, q) = (self.coords[a as usize], self.coords[b as usize]);
-                (p - q).norm().round()
+                nint((p - q).norm())
             }
             Metric::Euclidean => {
                 let (p, q) = (self.coords[a as usize], self.coords[b as usize]);
@@ -467,6 +467,20 @@ impl Instance {
             capacity: self.capacity,
             metric,
         }
+    }
+}
+
+/// TSPLIB's `nint(x) = (int)(x + 0.5)` of a non-negative distance, which is what `f64::round`
+/// gives for it, as a conversion the compiler inlines where `round` is a library call (x86-64
+/// without SSE4.1: 3–8 % of a large run's profile). Exact because [`Instance::new`] bounds the
+/// coordinates, so every distance is far below `i64::MAX`. The sum `x + 0.5` is exact except
+/// just below 0.5 (0.49999999999999994 + 0.5 rounds to 1), hence the first case.
+#[inline]
+fn nint(x: f64) -> f64 {
+    if x < 0.5 {
+        0.0
+    } else {
+        (x + 0.5) as i64 as f64
     }
 }
 
@@ -554,6 +568,20 @@ mod tests {
         let m = ExplicitMatrix::from_lower_row(3, vec![1.0, 3e15, 2.0]).unwrap();
         let e = Instance::from_matrix("m", m, vec![0, 1, 1], 2).unwrap_err();
         assert!(matches!(e, InstanceError::WeightRange { index: 1, .. }));
+    }
+
+    #[test]
+    fn nint_is_round_on_distances() {
+        // Halves, their neighbours one step away, and the norms of integer offsets.
+        for k in 0..100_000u32 {
+            let half = f64::from(k) + 0.5;
+            for x in [half, half.next_down(), half.next_up(), f64::from(k)] {
+                assert_eq!(nint(x), x.round(), "{x}");
+            }
+            let norm = f64::from(k).hypot(f64::from(k % 977));
+            assert_eq!(nint(norm), norm.round(), "{norm}");
+        }
+        assert_eq!(nint(4.0e15 + 0.5), (4.0e15f64 + 0.5).round());
     }
 
     #[test]

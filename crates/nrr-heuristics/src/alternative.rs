@@ -18,8 +18,10 @@ use serde::{Deserialize, Serialize};
 /// The solution of `alternative` where it costs at most `1 + within` times `init`'s, else
 /// `init`'s (named `"<init>|<alternative>"`).
 ///
-/// Both are built on every call. The alternative draws from a copy of the rng, so a run that
-/// keeps `init`'s solution goes on exactly as a run without the alternative. An alternative that
+/// Both are built on every call, at the same time (in the rayon pool, so on two threads where
+/// it has them: on Molise, 50,000 customers, nrr-heuristic's start took 16.9 s one after the
+/// other). The alternative draws from a copy of the rng, so a run that keeps `init`'s solution
+/// goes on exactly as a run without the alternative, whatever the thread count. An alternative that
 /// fails (the sweep on an instance without coordinates) or returns an infeasible solution
 /// leaves `init`'s; an infeasible solution of `init` is returned for the engine to report.
 ///
@@ -94,16 +96,24 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
         halt: &Halt,
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
-        let first = self.init.initial(problem, halt, rng)?;
         let inst = problem.instance();
         let too_large = self
             .params
             .max_customers
             .is_some_and(|max| inst.num_customers() > max);
-        if too_large || halt.is_due() || first.validate(inst).is_err() {
+        if too_large || halt.is_due() {
+            return self.init.initial(problem, halt, rng);
+        }
+        let mut own = rng.clone();
+        let (first, other) = rayon::join(
+            || self.init.initial(problem, halt, rng),
+            || self.alternative.initial(problem, halt, &mut own),
+        );
+        let first = first?;
+        if first.validate(inst).is_err() {
             return Ok(first);
         }
-        let Ok(other) = self.alternative.initial(problem, halt, &mut rng.clone()) else {
+        let Ok(other) = other else {
             return Ok(first);
         };
         let keep_other = other.validate(inst).is_ok()
