@@ -2,7 +2,9 @@
 //! are assembled (configuration, strategy parameters, the run path) must not change what a
 //! preset computes. The values were recorded at commit `88a40b7`, before the parameters moved
 //! into the strategies' own `Params` types; change them only with a change of behaviour that
-//! is meant and measured.
+//! is meant and measured. Changed since: `nrr-heuristic` (117,783 before) when its sweep
+//! alternative came to be built beside the savings starts and so to draw from the rng as it is
+//! before them (commit after `b47c522`, `docs/experiments/2026-12-21-italy-filo2.md`).
 
 mod common;
 
@@ -86,8 +88,8 @@ fn every_preset_computes_what_it_computed_before() {
             "nrr-heuristic",
             &[],
             4,
-            117783.0,
-            16438076611915303494,
+            118044.0,
+            12275219314344220778,
         ),
         ("X-n101-k25", "nrr", &[], 3, 28986.0, 3896828405350413746),
     ];

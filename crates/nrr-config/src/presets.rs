@@ -22,7 +22,8 @@ pub enum Preset {
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheapest of
     /// three savings starts with radial weights 0, 1 and 2 (`NRR_HEURISTIC_SAVINGS_MU`), each
     /// improved by a granular local search over the whole instance, or the sweep's improved the
-    /// same way where it costs at most 15 % more (`NRR_HEURISTIC_SWEEP_WITHIN`), disjoint
+    /// same way where it costs at most 15 % more (`NRR_HEURISTIC_SWEEP_WITHIN`; built only up
+    /// to 30,000 customers, `NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS`), disjoint
     /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
     /// rule: 200 customers, at least 16 tours up to 1/8 of the customers), random scores,
     /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
@@ -106,6 +107,16 @@ const NRR_HEURISTIC_RUN_COOLING: f64 = 0.1;
 /// take the sweep: 30 s mean gap 0.470 → 0.467 % with `init.construction.kind=sweep`, 0.560 %
 /// with this preset (one seed each; `docs/experiments/2026-12-16-petal-starts.md`).
 const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
+
+/// Largest instance, in customers, on which `nrr-heuristic` builds the sweep's start beside the
+/// savings starts: the largest measured where it pays (Belgium, up to 30,000 customers: kept and
+/// better on Leuven2, Antwerp2, Ghent2, Brussels2). Above it the sweep's start was never worth
+/// its time: not kept on Molise (50,000; 1.1 s of a 7 s start), kept and beaten by savings on a
+/// generated 100,000-customer instance (`docs/results/gen100k-radial`), and on a generated
+/// 1,000,000-customer one, built beside the savings starts, it took a thread from their local
+/// search: 4,639,937,899 at 60 s instead of 4,621,863,422
+/// (`docs/experiments/2026-12-21-italy-filo2.md`).
+const NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS: usize = 30_000;
 
 /// Ruins of `nrr-heuristic`'s sub-solver that grow with long tours: the SISR string length and
 /// mean ruin size (10 and 10) are scaled up to a quarter of the SG's mean tour length (no change
@@ -199,7 +210,7 @@ impl Preset {
                         Construction::Sweep(SweepParams::default()),
                         AlternativeParams {
                             within: NRR_HEURISTIC_SWEEP_WITHIN,
-                            ..AlternativeParams::default()
+                            max_customers: Some(NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS),
                         },
                     )),
                     ..savings

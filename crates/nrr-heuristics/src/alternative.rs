@@ -19,7 +19,7 @@ use serde::{Deserialize, Serialize};
 /// `init`'s (named `"<init>|<alternative>"`).
 ///
 /// Both are built on every call, at the same time (in the rayon pool, so on two threads where
-/// it has them: on Molise, 50,000 customers, nrr-heuristic's start took 16.9 s one after the
+/// it has them: on Molise, 50,000 customers, nrr-heuristic's start took 11-17 s one after the
 /// other). The alternative draws from a copy of the rng, so a run that keeps `init`'s solution
 /// goes on exactly as a run without the alternative, whatever the thread count. An alternative that
 /// fails (the sweep on an instance without coordinates) or returns an infeasible solution
