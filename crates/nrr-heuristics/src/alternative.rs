@@ -18,12 +18,14 @@ use serde::{Deserialize, Serialize};
 /// The solution of `alternative` where it costs at most `1 + within` times `init`'s, else
 /// `init`'s (named `"<init>|<alternative>"`).
 ///
-/// Both are built on every call, at the same time (in the rayon pool, so on two threads where
-/// it has them: on Molise, 50,000 customers, nrr-heuristic's start took 11-17 s one after the
-/// other). The alternative draws from a copy of the rng, so a run that keeps `init`'s solution
-/// goes on exactly as a run without the alternative, whatever the thread count. An alternative that
-/// fails (the sweep on an instance without coordinates) or returns an infeasible solution
-/// leaves `init`'s; an infeasible solution of `init` is returned for the engine to report.
+/// Both are built on every call (up to [`AlternativeParams::max_customers`]), at the same time:
+/// in the rayon pool, so on two threads where it has them (on Molise, 50,000 customers,
+/// nrr-heuristic's start took 11–17 s one after the other, 6–7 s side by side). The
+/// alternative draws from a copy of the rng taken before `init` runs, so a run that keeps
+/// `init`'s solution goes on exactly as a run without the alternative, whatever the thread
+/// count. An alternative that fails (the sweep on an instance without coordinates) or returns
+/// an infeasible solution leaves `init`'s; an infeasible solution of `init` is returned for the
+/// engine to report.
 ///
 /// ```
 /// use nrr_core::{InitialSolution, Problem, SolverRng};
