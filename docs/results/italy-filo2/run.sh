@@ -13,11 +13,11 @@ for seed in $SEEDS; do
   tail -n +2 ../shared/anchors/filo2-italy-short.csv | while IFS=, read inst n t rest; do
     budget=$(python3 -c "import math; print(math.ceil($t))")
     RAYON_NUM_THREADS=1 $BIN bench --instances $D/$inst.vrp --methods nrr-heuristic \
-        --seeds $seed --budget $budget --out $OUT/1thread > /dev/null &
+        --seeds $seed --budget $budget --out $OUT/1thread < /dev/null > /dev/null &
     /usr/bin/time -f "wall_s %e peak_rss_kib %M" $FILO $D/$inst.vrp --seed $seed \
-        --outpath $OUT/filo2/ > $OUT/filo2/$inst-seed$seed.log 2>&1 &
+        --outpath $OUT/filo2/ < /dev/null > $OUT/filo2/$inst-seed$seed.log 2>&1 &
     wait
     [ "$TWO" = yes ] && $BIN bench --instances $D/$inst.vrp --methods nrr-heuristic --seeds $seed \
-        --budget $budget --out $OUT/2threads > /dev/null
+        --budget $budget --out $OUT/2threads < /dev/null > /dev/null
   done
 done
