@@ -56,21 +56,9 @@ fn main() -> std::process::ExitCode {
     }
 }
 
-/// The messages of an error and its causes joined by `: `, leaving out a cause that the
-/// message before it already ends with (library errors print their source themselves).
+/// The messages of an error and its causes joined by `: ` ([`nrr_core::error_chain`]).
 fn error_chain(err: &anyhow::Error) -> String {
-    let mut text = String::new();
-    for cause in err.chain() {
-        let message = cause.to_string();
-        if !text.is_empty() {
-            if text.ends_with(&message) {
-                continue;
-            }
-            text.push_str(": ");
-        }
-        text.push_str(&message);
-    }
-    text
+    nrr_core::error_chain(err.as_ref())
 }
 
 #[cfg(test)]
