@@ -105,7 +105,7 @@ class Result:
         return self.stats["interrupted"]
 
 
-def _progress_bar(total: Optional[float]) -> Callable[[dict], None]:
+def _progress_bar() -> Callable[[dict], None]:
     try:
         from tqdm.auto import tqdm
     except ImportError as e:  # pragma: no cover - depends on the environment
@@ -115,12 +115,11 @@ def _progress_bar(total: Optional[float]) -> Callable[[dict], None]:
     def update(event: dict) -> None:
         kind = event["kind"]
         if kind in ("started", "new_best"):
-            bar.set_postfix_str(f"best {event['cost']:.0f}")
+            bar.set_postfix_str(f"best {event['cost']:.0f}", refresh=False)
         elif kind == "iteration":
-            bar.n = int(event["progress"] * 1000)
-            bar.refresh()
+            bar.update(int(event["progress"] * 1000) - bar.n)  # redrawn at tqdm's own pace
         elif kind == "done":
-            bar.n = bar.total
+            bar.update(bar.total - bar.n)
             bar.close()
 
     return update
@@ -154,7 +153,7 @@ def solve(
     The run stops at ``time`` seconds (counted from this call, as ``nrr solve --time``
     counts from the command's start), after ``iterations`` iterations, or at Ctrl-C, whichever
     comes first; Ctrl-C (``KeyboardInterrupt``) returns the best solution so far with
-    ``Result.interrupted`` set. The same seed and iteration budget give the same routes as
+    ``Result.interrupted`` set (and is raised where no complete solution exists yet). The same seed and iteration budget give the same routes as
     ``nrr solve --iterations N --seed S`` (with a ``time`` long enough not to stop it first),
     with any number of ``threads`` (default: all cores; ``RAYON_NUM_THREADS`` is honoured).
 
@@ -181,7 +180,7 @@ def solve(
         assignments = [f"{k}={_toml_value(v)}" for k, v in set.items()]
     else:
         assignments = [str(a) for a in (set or [])]
-    callbacks = [c for c in (callback, _progress_bar(time) if progress else None) if c]
+    callbacks = [c for c in (callback, _progress_bar() if progress else None) if c]
 
     def dispatch(event: dict) -> None:
         for c in callbacks:

@@ -61,6 +61,19 @@ fn metric(rounding: &str) -> PyResult<Metric> {
     }
 }
 
+/// The vehicle capacity, refused unless it is a whole number from 1 to `u32::MAX`.
+fn checked_capacity(capacity: i64) -> PyResult<u32> {
+    u32::try_from(capacity)
+        .ok()
+        .filter(|&c| c > 0)
+        .ok_or_else(|| {
+            PyValueError::new_err(format!(
+                "capacity is {capacity}: expected a whole number from 1 to {}",
+                u32::MAX
+            ))
+        })
+}
+
 /// `items` with the element at `depot` moved to the front (the engine's node 0).
 fn depot_first<T: Clone>(items: &[T], depot: usize) -> Vec<T> {
     let mut out = Vec::with_capacity(items.len());
@@ -79,7 +92,7 @@ impl PyInstance {
     fn from_arrays(
         coords: &Bound<'_, PyAny>,
         demands: &Bound<'_, PyAny>,
-        capacity: u64,
+        capacity: i64,
         depot: usize,
         rounding: &str,
         name: &str,
@@ -102,9 +115,7 @@ impl PyInstance {
             .map(|p| Point2::new(p[0], p[1]))
             .collect();
         let demands = whole_numbers(demands, "demands")?;
-        let capacity = u32::try_from(capacity).map_err(|_| {
-            PyValueError::new_err(format!("capacity {capacity} is more than {}", u32::MAX))
-        })?;
+        let capacity = checked_capacity(capacity)?;
         if depot >= points.len() {
             return Err(PyValueError::new_err(format!(
                 "depot {depot} is not a node: coords has {} rows",
@@ -143,7 +154,7 @@ impl PyInstance {
     fn new(
         coords: &Bound<'_, PyAny>,
         demands: &Bound<'_, PyAny>,
-        capacity: u64,
+        capacity: i64,
         depot: usize,
         rounding: &str,
         name: &str,
@@ -171,7 +182,7 @@ impl PyInstance {
                 depots.len()
             )));
         };
-        let capacity: u64 = get("capacity")?.extract()?;
+        let capacity: i64 = get("capacity")?.extract()?;
         let kind: String = match data.get_item("edge_weight_type")? {
             Some(k) => k.extract()?,
             None => "EUC_2D".into(),
@@ -261,7 +272,7 @@ impl PyInstance {
     fn from_matrix(
         matrix: &Bound<'_, PyAny>,
         demands: &Bound<'_, PyAny>,
-        capacity: u64,
+        capacity: i64,
         depot: u32,
         name: &str,
     ) -> PyResult<Self> {
@@ -287,9 +298,7 @@ impl PyInstance {
             .map(|(i, j)| full[i * rows + j])
             .collect();
         let matrix = ExplicitMatrix::from_lower_row(rows, lower).map_err(|e| value_error(&e))?;
-        let capacity = u32::try_from(capacity).map_err(|_| {
-            PyValueError::new_err(format!("capacity {capacity} is more than {}", u32::MAX))
-        })?;
+        let capacity = checked_capacity(capacity)?;
         let demands = whole_numbers(demands, "demand")?;
         let instance =
             Instance::from_matrix(name, matrix, demands, capacity).map_err(|e| value_error(&e))?;

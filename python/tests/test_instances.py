@@ -65,6 +65,8 @@ def test_vrplib_dictionary():
         ([[0, 0, 0], [1, 1, 1]], [0, 1], 10, "expected (nodes, 2)"),
         ([[0, 0], [np.nan, 1]], [0, 1], 10, "node 1 has a non-finite coordinate"),
         ([[0, 0]], [0], 10, "no customers"),
+        ([[0, 0], [1, 1]], [0, 1], 0, "capacity is 0"),
+        ([[0, 0], [1, 1]], [0, 1], -5, "capacity is -5"),
     ],
 )
 def test_bad_arrays_are_value_errors(coords, demands, capacity, message):
