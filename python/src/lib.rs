@@ -23,30 +23,32 @@ fn value_error(err: &(dyn std::error::Error + 'static)) -> PyErr {
     PyValueError::new_err(nrr_core::error_chain(err))
 }
 
-/// A preset's configuration, changed by `set` (`KEY=VALUE`, in order), as TOML: what
-/// `nrr config show NAME --set ...` prints.
+/// The preset `name` changed by `set` (`KEY=VALUE`, in order, as `--set` takes them).
+fn preset_config(name: &str, set: &[String]) -> PyResult<nrr_config::SolverConfig> {
+    let preset: nrr_config::Preset = name.parse().map_err(|e| value_error(&e))?;
+    let mut config = preset.config();
+    config
+        .apply(set.iter().map(String::as_str))
+        .map_err(|e| value_error(&e))?;
+    Ok(config)
+}
+
+/// A preset's configuration, changed by `set`, as TOML: what `nrr config show NAME --set ...`
+/// prints.
 #[pyfunction]
 #[pyo3(signature = (name, set = Vec::new()))]
 fn config_show(name: &str, set: Vec<String>) -> PyResult<String> {
-    let preset: nrr_config::Preset = name.parse().map_err(|e| value_error(&e))?;
-    let mut config = preset.config();
-    config
-        .apply(set.iter().map(String::as_str))
-        .map_err(|e| value_error(&e))?;
-    config.to_toml().map_err(|e| value_error(&e))
+    preset_config(name, &set)?
+        .to_toml()
+        .map_err(|e| value_error(&e))
 }
 
-/// A preset's configuration, changed by `set` (`KEY=VALUE`, in order), as JSON (the Python
-/// wrapper makes it a dictionary that `solve(config=...)` takes back).
+/// A preset's configuration, changed by `set`, as JSON (the Python wrapper makes it a
+/// dictionary that `solve(config=...)` takes back).
 #[pyfunction]
 #[pyo3(signature = (name, set = Vec::new()))]
 fn config_json(name: &str, set: Vec<String>) -> PyResult<String> {
-    let preset: nrr_config::Preset = name.parse().map_err(|e| value_error(&e))?;
-    let mut config = preset.config();
-    config
-        .apply(set.iter().map(String::as_str))
-        .map_err(|e| value_error(&e))?;
-    serde_json::to_string(&config).map_err(|e| value_error(&e))
+    serde_json::to_string(&preset_config(name, &set)?).map_err(|e| value_error(&e))
 }
 
 /// The preset names, in the order `nrr config list` prints them.

@@ -290,9 +290,11 @@ pub fn solve<'py>(
 
     let interrupt = Arc::new(AtomicBool::new(false));
     let failure = Arc::new(Failure::new(interrupt.clone()));
-    let run_data = Arc::new(RunData::new(py, instance.inner.clone())?);
     let scorer = scorer
-        .map(|s| PyScorer::new(&s, run_data.clone(), failure.clone()))
+        .map(|s| {
+            let run_data = Arc::new(RunData::new(py, instance.inner.clone())?);
+            PyScorer::new(&s, run_data, failure.clone())
+        })
         .transpose()?;
     let recreate = recreate
         .map(|r| PyRecreate::new(&r, failure.clone()))
