@@ -22,41 +22,22 @@ use std::time::{Duration, Instant};
 /// How often the calling thread looks for Ctrl-C while the engine runs.
 const SIGNAL_POLL: Duration = Duration::from_millis(50);
 
-/// The environment variable naming a folder of models, as for the `nrr` binary.
-const MODELS_ENV: &str = "NRR_MODELS";
-
-/// Where a configured model name is looked for: `$NRR_MODELS` alone when set, else the
-/// `models/` folder of the checkout the package was built from, then `./models`.
-fn model_dirs() -> Vec<PathBuf> {
-    match std::env::var_os(MODELS_ENV) {
-        Some(dir) => vec![PathBuf::from(dir)],
-        None => vec![
-            PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models")),
-            PathBuf::from("models"),
-        ],
-    }
-}
-
-/// A configured model: a path prefix when `<model>.json` exists or it names a folder, else a
-/// shipped model's name found in [`model_dirs`].
+/// A configured model: its path prefix, or a shipped model's name looked for in
+/// `$NRR_MODELS` alone when it is set, else in the `models/` folder of the checkout the package
+/// was built from, then `./models` ([`nrr_config::find_model`]).
 fn find_model(model: &str) -> Result<PathBuf, String> {
-    let path = PathBuf::from(model);
-    if path.with_extension("json").is_file() || path.components().count() > 1 {
-        return Ok(path);
-    }
-    let dirs = model_dirs();
-    if let Some(dir) = dirs
-        .iter()
-        .find(|d| d.join(model).with_extension("json").is_file())
-    {
-        return Ok(dir.join(model));
-    }
-    let looked: Vec<String> = dirs.iter().map(|d| format!("  {}", d.display())).collect();
-    Err(format!(
-        "the shipped model {model} ({model}.json and its ONNX graphs) is not in any of these \
-         folders (set {MODELS_ENV} to a folder of models, or pass the model's path):\n{}",
-        looked.join("\n")
-    ))
+    let env = std::env::var_os(nrr_config::MODELS_ENV).map(PathBuf::from);
+    let from_env = env.is_some();
+    let dirs = env.map_or_else(
+        || {
+            vec![
+                PathBuf::from(concat!(env!("CARGO_MANIFEST_DIR"), "/../models")),
+                PathBuf::from("models"),
+            ]
+        },
+        |dir| vec![dir],
+    );
+    nrr_config::find_model(model, &dirs, from_env)
 }
 
 /// The configuration a call names: a preset, a JSON text or a TOML file (one of them; the

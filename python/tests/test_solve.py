@@ -129,3 +129,14 @@ def test_an_unknown_preset_gives_the_clis_message(nrr_bin):
         nrr.solve(DATA / "A-n32-k5.vrp", method="fastest")
     cli = run_cli(nrr_bin, "config", "show", "fastest")
     assert str(err.value) in cli.stderr
+
+
+def test_a_shipped_model_is_found_by_name(tmp_path, monkeypatch):
+    monkeypatch.delenv("NRR_MODELS", raising=False)
+    nsf = ["search.scorer.kind=nsf"]  # the shipped nsf-sisr, by name
+    result = nrr.solve(DATA / "A-n32-k5.vrp", set=nsf, iterations=2, time=600)
+    assert result.config["search"]["scorer"]["model"] == "nsf-sisr"
+    monkeypatch.setenv("NRR_MODELS", str(tmp_path))
+    with pytest.raises(ValueError) as err:
+        nrr.solve(DATA / "A-n32-k5.vrp", set=nsf, iterations=2, time=600)
+    assert "only NRR_MODELS, which is set" in str(err.value) and str(tmp_path) in str(err.value)

@@ -1,12 +1,9 @@
 //! Where the binary finds its shipped models when no `--model` / `--nsf-model` is given.
 
-use anyhow::{Context, bail};
-use nrr_config::Resources;
+use anyhow::Context;
+use nrr_config::{MODELS_ENV, Resources};
 use nrr_neural::BackendKind;
 use std::path::{Path, PathBuf};
-
-/// The environment variable naming a folder of models; when set, it is the only place looked.
-pub const MODELS_ENV: &str = "NRR_MODELS";
 
 /// The folders searched for a shipped model, in order: `$NRR_MODELS` alone when it is set;
 /// otherwise `models/` beside the executable, `../share/nrr/models` of an installed binary,
@@ -45,40 +42,13 @@ pub fn resources(
 }
 
 /// A configured model: a path prefix when `<model>.json` exists or it names a folder,
-/// otherwise a shipped model's name, found by [`find_model`] (the form
-/// [`nrr_config::Resources::with_model_finder`] takes).
+/// otherwise a shipped model's name looked up in [`model_dirs`] ([`nrr_config::find_model`];
+/// the form [`nrr_config::Resources::with_model_finder`] takes).
 pub fn configured_model(model: &str) -> Result<PathBuf, String> {
-    let path = PathBuf::from(model);
-    if path.with_extension("json").is_file() || path.components().count() > 1 {
-        return Ok(path);
-    }
-    find_model(model).map_err(|e| format!("{e:#}"))
-}
-
-/// The prefix of the shipped model `name` (e.g. `pomo-n100`): the first of [`model_dirs`]
-/// holding `<name>.json`, or an error listing every place looked.
-pub fn find_model(name: &str) -> anyhow::Result<PathBuf> {
     let exe = std::env::current_exe().ok();
     let env = std::env::var_os(MODELS_ENV).map(PathBuf::from);
     let from_env = env.is_some();
-    let dirs = model_dirs(exe.as_deref(), env);
-    if let Some(dir) = dirs
-        .iter()
-        .find(|d| d.join(name).with_extension("json").is_file())
-    {
-        return Ok(dir.join(name));
-    }
-    let looked: Vec<String> = dirs.iter().map(|d| format!("  {}", d.display())).collect();
-    let hint = if from_env {
-        format!("(only {MODELS_ENV}, which is set)")
-    } else {
-        format!("(set {MODELS_ENV} to a folder of models, or pass the model's path)")
-    };
-    bail!(
-        "the shipped model {name} ({name}.json and its ONNX graphs) is not in any of these \
-         folders {hint}:\n{}",
-        looked.join("\n")
-    )
+    nrr_config::find_model(model, &model_dirs(exe.as_deref(), env), from_env)
 }
 
 #[cfg(test)]

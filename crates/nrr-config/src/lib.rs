@@ -29,6 +29,7 @@
 
 mod build;
 mod error;
+mod models;
 mod overrides;
 mod presets;
 pub mod sections;
@@ -36,6 +37,7 @@ mod validate;
 
 pub use build::Resources;
 pub use error::ConfigError;
+pub use models::{MODELS_ENV, find_model};
 pub use presets::{
     NRR_HEURISTIC_SG_MAX_CUSTOMERS, NRR_HEURISTIC_SG_MAX_SHARE, NRR_HEURISTIC_SG_MIN_TOURS,
     NRR_HEURISTIC_SG_TARGET, NRR_HEURISTIC_SISR_PER_CUSTOMER, NRR_SG_TARGET, Preset, RESTART_AFTER,
