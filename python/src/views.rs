@@ -56,16 +56,12 @@ impl RunData {
 /// Node features `(nodes, 9)` and the kNN graph `(nodes, k)`, as NumPy arrays.
 type NodeGraphArrays<'py> = (Bound<'py, PyArray2<f32>>, Bound<'py, PyArray2<i64>>);
 
-/// A list of one-dimensional `int64` arrays.
-fn list_of_arrays<'py, T: Copy + Into<i64>>(
+/// A list of one-dimensional `int64` arrays, one per row.
+fn list_of_arrays<'py>(
     py: Python<'py>,
-    rows: &[Vec<T>],
+    rows: impl Iterator<Item = Vec<i64>>,
 ) -> PyResult<Bound<'py, PyList>> {
-    PyList::new(
-        py,
-        rows.iter()
-            .map(|r| PyArray1::from_vec(py, r.iter().map(|&v| v.into()).collect::<Vec<i64>>())),
-    )
+    PyList::new(py, rows.map(|r| PyArray1::from_vec(py, r)))
 }
 
 /// The current solution when a Python scorer is called: the instance's arrays, the tours, the
@@ -114,7 +110,12 @@ impl State {
     /// `tours` index this list.
     #[getter]
     fn tours<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
-        list_of_arrays(py, &self.tours)
+        list_of_arrays(
+            py,
+            self.tours
+                .iter()
+                .map(|t| t.iter().map(|&c| i64::from(c)).collect()),
+        )
     }
 
     /// Each tour's cost, shape `(tours,)`.
@@ -210,11 +211,9 @@ impl SubGraphs {
     fn tours<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyList>> {
         list_of_arrays(
             py,
-            &self
-                .tours
+            self.tours
                 .iter()
-                .map(|t| t.iter().map(|&i| i as u32).collect())
-                .collect::<Vec<Vec<u32>>>(),
+                .map(|t| t.iter().map(|&i| i as i64).collect()),
         )
     }
 
