@@ -47,5 +47,11 @@ def nrr_bin() -> Path:
     pytest.fail(f"no nrr binary under {target} (build it with cargo build -p nrr-cli, or set NRR_BIN)")
 
 
-def run_cli(nrr_bin: Path, *args: str) -> subprocess.CompletedProcess:
-    return subprocess.run([str(nrr_bin), *args], capture_output=True, text=True, timeout=600)
+def run_cli(
+    nrr_bin: Path, *args: str, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess:
+    """The binary with `args`; `env` is added to this process's environment."""
+    full = None if env is None else {**os.environ, **env}
+    return subprocess.run(
+        [str(nrr_bin), *args], capture_output=True, text=True, timeout=600, env=full
+    )

@@ -24,8 +24,26 @@ def test_same_seed_and_iterations_give_the_clis_routes(tmp_path, nrr_bin):
     assert result.routes == parse_sol(out.read_text())
     assert result.iterations == 6
     check_solution(nrr.read_vrp(path), result.routes, result.cost)
-    # Another thread count, the same routes.
-    assert nrr.solve(path, iterations=6, time=600, seed=3, threads=1).routes == result.routes
+    # One thread (nrr-heuristic anneals the whole instance there): the CLI's routes on one.
+    one = tmp_path / "one.sol"
+    cli = run_cli(
+        nrr_bin, "solve", str(path), "--iterations", "6", "--time", "600", "--seed", "3",
+        "--out", str(one), env={"RAYON_NUM_THREADS": "1"},
+    )
+    assert cli.returncode == 0, cli.stderr
+    single = nrr.solve(path, iterations=6, time=600, seed=3, threads=1)
+    assert single.routes == parse_sol(one.read_text())
+    check_solution(nrr.read_vrp(path), single.routes, single.cost)
+
+
+def test_a_method_without_a_one_thread_rule_gives_the_same_routes_on_any_thread_count():
+    path = DATA / "X-n101-k25.vrp"
+    runs = [
+        nrr.solve(path, method="rr", set={"search.recreate.kind": "sisr"}, iterations=6,
+                  time=600, seed=3, threads=t).routes
+        for t in (1, 2, 3)
+    ]
+    assert runs[0] == runs[1] == runs[2]
 
 
 def test_a_changed_key_gives_the_clis_routes_too(tmp_path, nrr_bin):

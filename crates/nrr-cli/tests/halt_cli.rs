@@ -55,8 +55,9 @@ fn sigterm_while_a_large_instance_is_constructed_writes_a_complete_solution() {
         .stderr(Stdio::piped())
         .spawn()
         .unwrap();
-    // Past reading and the neighbour lists (about 3 s here), inside the construction.
-    std::thread::sleep(Duration::from_secs(8));
+    // Past reading and the neighbour lists (about 3 s alone; more than 8 s was seen in a debug
+    // build with the other test of this file beside it), inside the construction.
+    std::thread::sleep(Duration::from_secs(14));
     let start = Instant::now();
     send_signal(&child, "TERM");
     let out = child.wait_with_output().unwrap();

@@ -4,16 +4,25 @@
 //! into the strategies' own `Params` types; change them only with a change of behaviour that
 //! is meant and measured. Changed since: `nrr-heuristic` (117,783 before) when its sweep
 //! alternative came to be built beside the savings starts and so to draw from the rng as it is
-//! before them (commit after `b47c522`, `docs/experiments/2026-12-21-italy-filo2.md`).
+//! before them (commit after `b47c522`, `docs/experiments/2026-12-21-italy-filo2.md`). Added:
+//! `nrr-heuristic` on one thread (its whole-instance anneal, recorded when it was introduced,
+//! `docs/experiments/2026-12-21-one-core.md`); every pin names its thread count.
 
 mod common;
 
 use common::{json, nrr};
 use std::path::Path;
 
-/// `nrr solve INSTANCE --method METHOD --seed 3 --iterations ITERATIONS EXTRA...`: the cost
-/// and the `.sol` it wrote.
-fn run(instance: &str, method: &str, iterations: u64, extra: &[&str]) -> (f64, String) {
+/// `nrr solve INSTANCE --method METHOD --seed 3 --iterations ITERATIONS EXTRA...` on
+/// `threads` rayon threads: the cost and the `.sol` it wrote. The thread count is set, not the
+/// machine's: `nrr-heuristic` anneals small instances whole on one thread only.
+fn run(
+    instance: &str,
+    method: &str,
+    iterations: u64,
+    extra: &[&str],
+    threads: u32,
+) -> (f64, String) {
     let vrp = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../../shared/data/cvrplib/X")
         .join(format!("{instance}.vrp"));
@@ -26,6 +35,7 @@ fn run(instance: &str, method: &str, iterations: u64, extra: &[&str]) -> (f64, S
         .args(extra)
         .args(["--iterations", &iterations.to_string(), "--out"])
         .arg(&sol)
+        .env("RAYON_NUM_THREADS", threads.to_string())
         .output()
         .unwrap();
     let summary = json(&out);
@@ -48,12 +58,14 @@ fn fingerprint(sol: &str) -> u64 {
         })
 }
 
-/// A pinned run: instance, method, extra flags, iterations; then its cost and fingerprint.
+/// A pinned run: instance, method, extra flags, iterations, threads; then its cost and
+/// fingerprint.
 type Pin = (
     &'static str,
     &'static str,
     &'static [&'static str],
     u64,
+    u32,
     f64,
     u64,
 );
@@ -64,12 +76,13 @@ fn every_preset_computes_what_it_computed_before() {
     // rr with SISR exercises its loop (tour kNN SGs, multi selection, annealing) and the SISR
     // defaults a `kind` reset brings.
     let sisr: &[&str] = &["--set", "search.recreate.kind=sisr"];
-    let pinned: [Pin; 6] = [
+    let pinned: [Pin; 7] = [
         (
             "X-n219-k73",
             "savings",
             &[],
             0,
+            2,
             118364.0,
             4689201839290333608,
         ),
@@ -78,28 +91,57 @@ fn every_preset_computes_what_it_computed_before() {
             "sweep",
             &[],
             0,
+            2,
             145710.0,
             15976818281771196148,
         ),
-        ("X-n219-k73", "rr", &[], 300, 118364.0, 4689201839290333608),
-        ("X-n101-k25", "rr", sisr, 30, 27591.0, 3020165291314251555),
+        (
+            "X-n219-k73",
+            "rr",
+            &[],
+            300,
+            2,
+            118364.0,
+            4689201839290333608,
+        ),
+        (
+            "X-n101-k25",
+            "rr",
+            sisr,
+            30,
+            2,
+            27591.0,
+            3020165291314251555,
+        ),
         (
             "X-n219-k73",
             "nrr-heuristic",
             &[],
             4,
+            2,
             118044.0,
             12275219314344220778,
         ),
-        ("X-n101-k25", "nrr", &[], 3, 28986.0, 3896828405350413746),
+        // One thread: the whole instance as one SG, annealed over the run.
+        (
+            "X-n219-k73",
+            "nrr-heuristic",
+            &[],
+            4,
+            1,
+            118767.0,
+            12206862077328561104,
+        ),
+        ("X-n101-k25", "nrr", &[], 3, 2, 28986.0, 3896828405350413746),
     ];
     let mut found: Vec<Pin> = Vec::new();
-    for (instance, method, extra, iterations, _, _) in pinned {
-        let (cost, sol) = run(instance, method, iterations, extra);
-        found.push((instance, method, extra, iterations, cost, fingerprint(&sol)));
+    for (instance, method, extra, iterations, threads, _, _) in pinned {
+        let (cost, sol) = run(instance, method, iterations, extra, threads);
+        let print = fingerprint(&sol);
+        found.push((instance, method, extra, iterations, threads, cost, print));
     }
     assert_eq!(
         found, pinned,
-        "(instance, method, extra, iterations, cost, fingerprint)"
+        "(instance, method, extra, iterations, threads, cost, fingerprint)"
     );
 }

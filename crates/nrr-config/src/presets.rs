@@ -30,7 +30,9 @@ pub enum Preset {
     /// the run (`NRR_HEURISTIC_RUN_COOLING`), its ruins grow on long tours
     /// (`NRR_HEURISTIC_STRING_SHARE`), its first sub-solves are short
     /// (`NRR_HEURISTIC_WARM_UP`) and long runs get deeper ones
-    /// (`NRR_HEURISTIC_DEEPEN_AFTER_S`).
+    /// (`NRR_HEURISTIC_DEEPEN_AFTER_S`). On one thread, instances of up to 1,000 customers are
+    /// one SG annealed once over the run (`NRR_HEURISTIC_ONE_THREAD_WHOLE_UP_TO`), as is any
+    /// instance small enough to be one SG.
     ///
     /// Adjacency SGs instead of the paper's sweep: where tours are long, a sweep SG is a run of
     /// a few tours in the angular order of their centres, and many tours whose customers are
@@ -152,6 +154,17 @@ const NRR_HEURISTIC_WARM_UP: f64 = 0.1;
 /// 0.453 % (`docs/experiments/2026-12-17-deepening.md`).
 const NRR_HEURISTIC_DEEPEN_AFTER_S: f64 = 60.0;
 
+/// Largest instance, in customers, that `nrr-heuristic` anneals whole on one thread: one SG of
+/// every tour, searched by one SISR anneal whose temperature falls once over the run
+/// (`whole_run_anneal`; each engine iteration carries the anneal on), instead of SGs of 200
+/// re-annealed from a high temperature in every engine iteration. SGs run in parallel; on one
+/// thread they buy nothing but shorter insertion scans. One thread at FILO2's short-run times,
+/// 12 X instances of 513–1,000 customers: mean gap 0.533 % with SGs (seed 1), 0.466 / 0.474 %
+/// annealed whole (seeds 1 / 2), FILO2 started beside it 0.517 % at the same second. Leuven1
+/// and Leuven2 (3,000 customers, one thread, seed 1) were worse annealed whole: 0.350 → 0.501 %,
+/// 1.203 → 1.409 % (`docs/experiments/2026-12-21-one-core.md`).
+const NRR_HEURISTIC_ONE_THREAD_WHOLE_UP_TO: usize = 1000;
+
 /// SG size of `nrr`: the paper's `n_target = 100`.
 pub const NRR_SG_TARGET: usize = 100;
 
@@ -221,6 +234,7 @@ impl Preset {
                         min_tours: NRR_HEURISTIC_SG_MIN_TOURS,
                         max_customers: Some(NRR_HEURISTIC_SG_MAX_CUSTOMERS),
                         max_share: NRR_HEURISTIC_SG_MAX_SHARE,
+                        one_thread_whole_up_to: Some(NRR_HEURISTIC_ONE_THREAD_WHOLE_UP_TO),
                         ..AdjacencyParams::default()
                     }),
                     ScorerConfig::Random,
@@ -231,6 +245,7 @@ impl Preset {
                         string_share: NRR_HEURISTIC_STRING_SHARE,
                         warm_up: NRR_HEURISTIC_WARM_UP,
                         deepen_after: NRR_HEURISTIC_DEEPEN_AFTER_S,
+                        whole_run_anneal: true,
                         ..SisrParams::default()
                     }),
                 ),

@@ -67,6 +67,13 @@ pub struct AdjacencyParams {
     /// Nearest neighbours per customer that count as links, at least 1 (default 5; capped at
     /// the problem's neighbour lists).
     pub links: usize,
+    /// On one thread, instances of at most this many customers form a single SG of every
+    /// tour (default: never). SGs run in parallel; on one thread they buy no parallelism, and
+    /// the whole instance's sub-problem can be annealed over the run
+    /// ([`SisrParams::whole_run_anneal`](crate::SisrParams::whole_run_anneal)). The thread
+    /// count is rayon's, at the call.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub one_thread_whole_up_to: Option<usize>,
 }
 
 impl Default for AdjacencyParams {
@@ -79,6 +86,7 @@ impl Default for AdjacencyParams {
             max_customers: sweep.max_customers,
             max_share: sweep.max_share,
             links: 5,
+            one_thread_whole_up_to: None,
         }
     }
 }
@@ -171,7 +179,15 @@ impl SubGraphBuilder for AdjacencySubGraphs {
             return Ok(Vec::new());
         }
         let sizes: Vec<usize> = state.tours().iter().map(|x| x.len()).collect();
-        let rule = self.closing_rule(sizes.iter().sum());
+        let customers: usize = sizes.iter().sum();
+        if self
+            .params
+            .one_thread_whole_up_to
+            .is_some_and(|max| customers <= max && rayon::current_num_threads() == 1)
+        {
+            return Ok(vec![SubGraph::new(state, (0..t).collect())]);
+        }
+        let rule = self.closing_rule(customers);
         let adjacency = tour_links(problem, state, self.params.links);
         // Random tie-breaks and a random order of fresh starts, drawn once per call.
         let tie: Vec<u32> = (0..t).map(|_| rng.random()).collect();
@@ -372,6 +388,31 @@ mod tests {
                 .unwrap()
                 .is_empty()
         );
+    }
+
+    #[test]
+    fn one_thread_makes_one_sg_of_a_small_instance() {
+        let (problem, state) = strips(6, 4, 10);
+        let build = |up_to: usize, threads: usize| {
+            let mut builder = AdjacencySubGraphs::new(AdjacencyParams {
+                target: 20,
+                min_tours: 6,
+                one_thread_whole_up_to: Some(up_to),
+                ..AdjacencyParams::default()
+            })
+            .unwrap();
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .unwrap();
+            pool.install(|| builder.build(&problem, &state, &mut SolverRng::seed_from_u64(1)))
+                .unwrap()
+        };
+        let whole = build(240, 1);
+        assert_eq!(whole.len(), 1);
+        assert_eq!(whole[0].tours(), (0..24).collect::<Vec<_>>());
+        assert_eq!(build(240, 2).len(), 4, "two threads: the usual SGs");
+        assert_eq!(build(239, 1).len(), 4, "more customers than the bound");
     }
 
     #[test]

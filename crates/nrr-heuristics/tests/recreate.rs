@@ -514,3 +514,70 @@ fn both_recreators_work_inside_the_engine() {
         bi.cost
     );
 }
+
+/// The whole instance `inst` from `solution` as one sub-problem cut at `progress`.
+fn whole_problem(inst: &Instance, solution: &Solution, progress: f64) -> SubProblem {
+    let mut sub = sub_problems(inst, solution, 1, 1).remove(0);
+    assert_eq!(sub.instance().num_customers(), sub.instance_customers());
+    sub = sub.with_progress(progress);
+    sub
+}
+
+#[test]
+fn a_whole_instance_anneal_carries_on_from_the_solution_it_returned() {
+    let inst = random_instance(80, 30, 9, Metric::RoundedEuclidean, 21);
+    let start = start_solution(&inst, false, 22);
+    let params = SisrParams {
+        whole_run_anneal: true,
+        ..fixed_params(400)
+    };
+    let lifted = |sub: &SubProblem, s: &Solution| Solution::new(sub.lift(s).unwrap());
+    // One call, then a second one from the solution it returned: the anneal goes on from
+    // where the first left it, so the result differs from a fresh sub-solver's.
+    let mut carrying = sisr_with(params.clone());
+    let first = whole_problem(&inst, &start, 0.0);
+    let returned = carrying
+        .recreate(
+            std::slice::from_ref(&first),
+            None,
+            &mut SolverRng::seed_from_u64(1),
+        )
+        .unwrap()
+        .remove(0);
+    assert!(
+        returned.cost(first.instance()) <= first.current_cost() + tolerance(first.current_cost())
+    );
+    let next = whole_problem(&inst, &lifted(&first, &returned), 0.5);
+    let go_on = |r: &mut SisrRecreate| {
+        r.recreate(
+            std::slice::from_ref(&next),
+            None,
+            &mut SolverRng::seed_from_u64(2),
+        )
+        .unwrap()
+        .remove(0)
+    };
+    let carried = go_on(&mut carrying.clone());
+    let fresh = go_on(&mut sisr_with(params.clone()));
+    assert!(carried.validate(next.instance()).is_ok());
+    assert!(carried.cost(next.instance()) <= next.current_cost() + tolerance(next.current_cost()));
+    assert_ne!(
+        carried, fresh,
+        "the carried anneal searched from its own current solution"
+    );
+    assert_eq!(carried, go_on(&mut carrying.clone()), "deterministic");
+    // From any other solution the anneal starts afresh.
+    let other = whole_problem(&inst, &start_solution(&inst, false, 23), 0.5);
+    let from_other = |r: &mut SisrRecreate| {
+        r.recreate(
+            std::slice::from_ref(&other),
+            None,
+            &mut SolverRng::seed_from_u64(3),
+        )
+        .unwrap()
+    };
+    assert_eq!(
+        from_other(&mut carrying),
+        from_other(&mut sisr_with(params))
+    );
+}

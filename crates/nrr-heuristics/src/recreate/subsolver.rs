@@ -8,8 +8,8 @@ use super::savings::savings_routes;
 use super::solve_batch;
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{Instance, Recreate, Solution, SolverRng, StrategyError, SubProblem};
-use rand::Rng;
 use rand::seq::SliceRandom;
+use rand::{Rng, SeedableRng};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -75,6 +75,35 @@ const WARM_UP_FLOOR: f64 = 1.0 / 16.0;
 #[derive(Debug, Clone, Default)]
 pub struct SisrRecreate {
     params: SisrParams,
+    /// The anneal over the run of [`SisrParams::whole_run_anneal`], between two calls.
+    carried: Option<Carried>,
+}
+
+/// Where the last whole-instance sub-solve left its anneal, in global ids: the solution it
+/// returned (each route in its smaller direction, routes sorted) and its current solution.
+#[derive(Debug, Clone)]
+struct Carried {
+    returned: Vec<Vec<u32>>,
+    current: Vec<Vec<u32>>,
+}
+
+/// `routes` in global ids, each in its lexicographically smaller direction, sorted: equal for
+/// two solutions with the same routes.
+fn canonical(sub: &SubProblem, routes: &[Vec<u32>]) -> Vec<Vec<u32>> {
+    let mut out: Vec<Vec<u32>> = routes
+        .iter()
+        .filter(|r| !r.is_empty())
+        .map(|r| {
+            let forward: Vec<u32> = r
+                .iter()
+                .map(|&c| sub.global_ids()[c as usize - 1])
+                .collect();
+            let backward: Vec<u32> = forward.iter().rev().copied().collect();
+            forward.min(backward)
+        })
+        .collect();
+    out.sort_unstable();
+    out
 }
 
 /// Parameters of [`SisrRecreate`], each with its default and range; the ranges are checked by
@@ -141,6 +170,14 @@ pub struct SisrParams {
     pub local_search: bool,
     /// Nearest neighbours per customer scanned by the local search, at least 1 (default 20).
     pub neighbours: usize,
+    /// One anneal over the run where a sub-problem holds the whole instance (default off):
+    /// such a sub-problem (an SG builder made one SG of every customer, e.g.
+    /// [`AdjacencyParams::one_thread_whole_up_to`](crate::AdjacencyParams::one_thread_whole_up_to))
+    /// is searched at one temperature, `start · (end / start)^p` at progress `p` of the run,
+    /// so that the temperature falls once over the whole run; each call carries the anneal on
+    /// from the current solution the last call left (not its best) when it starts from the
+    /// solution that call returned (`run_cooling` does not apply to it).
+    pub whole_run_anneal: bool,
 }
 
 /// Largest `deepen_after` accepted, in seconds (about 31 years: any real budget).
@@ -167,6 +204,7 @@ impl Default for SisrParams {
             savings_start: false,
             local_search: true,
             neighbours: 20,
+            whole_run_anneal: false,
         }
     }
 }
@@ -212,7 +250,10 @@ impl SisrRecreate {
     /// ```
     pub fn new(params: SisrParams) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self { params })
+        Ok(Self {
+            params,
+            carried: None,
+        })
     }
 
     /// Its parameters.
@@ -255,26 +296,35 @@ impl SisrRecreate {
         deadline: Option<Instant>,
         rng: &mut SolverRng,
     ) -> Solution {
-        self.solve_scaled(instance, start, deadline, 1.0, 1.0, rng)
+        let temperatures = (self.params.start_temperature, self.params.end_temperature);
+        self.solve_scaled(instance, start, deadline, temperatures, 1.0, None, rng)
+            .0
     }
 
-    /// [`SisrRecreate::solve`] with both temperatures multiplied by `temperature_scale` and
-    /// the iteration budget by `budget_factor` (the warm-up share times the depth factor).
+    /// [`SisrRecreate::solve`] annealing from `temperatures.0` to `temperatures.1` (multiples
+    /// of the start's mean edge length; an end of 0 is a thousandth of the start), with the
+    /// iteration budget multiplied by `budget_factor` (the warm-up share times the depth
+    /// factor). The anneal carries on from `carried` (a feasible solution of `instance`, the
+    /// current one of an earlier anneal) where it is given. Returns the best solution and the
+    /// anneal's current one.
+    #[allow(clippy::too_many_arguments)]
     fn solve_scaled(
         &self,
         instance: &Instance,
         start: Option<&Solution>,
         deadline: Option<Instant>,
-        temperature_scale: f64,
+        temperatures: (f64, f64),
         budget_factor: f64,
+        carried: Option<&[Vec<u32>]>,
         rng: &mut SolverRng,
-    ) -> Solution {
+    ) -> (Solution, Vec<Vec<u32>>) {
         let start = start.filter(|s| s.validate(instance).is_ok());
         let passed = |t: Option<Instant>| t.is_some_and(|t| Instant::now() >= t);
         if let Some(s) = start
             && passed(deadline)
         {
-            return s.clone();
+            let current = carried.map_or_else(|| s.routes().to_vec(), <[_]>::to_vec);
+            return (s.clone(), current);
         }
         let m = DistanceMatrix::new(instance);
         let n = m.num_customers();
@@ -299,21 +349,23 @@ impl SisrRecreate {
         for p in &mut starts {
             polish(p);
         }
-        let mut cur = starts
+        let mut best = starts
             .into_iter()
             .min_by(|a, b| a.cost.total_cmp(&b.cost))
             .expect("at least one start");
+        let mut cur = match carried {
+            Some(routes) => Plan::from_routes(&m, routes),
+            None => best.clone(),
+        };
 
         let iterations =
             (self.params.iterations.for_customers(n) as f64 * budget_factor).ceil() as u64;
-        let mut best = cur.clone();
         if n >= 2 && iterations > 0 {
             let eps = 1e-9 * m.max_dist().max(1.0);
             let mean_edge = cur.cost / (n + cur.num_used_routes()) as f64;
-            let scale = temperature_scale * mean_edge;
-            let mut temp = self.params.start_temperature * scale;
+            let mut temp = temperatures.0 * mean_edge;
             // An end temperature of zero cools to a thousandth of the start.
-            let end = match self.params.end_temperature * scale {
+            let end = match temperatures.1 * mean_edge {
                 e if e > 0.0 => e,
                 _ => temp * 1e-3,
             };
@@ -353,7 +405,8 @@ impl SisrRecreate {
             polish(&mut best);
         }
         best.recompute_cost(&m);
-        match start_plan {
+        let current = cur.to_solution().routes().to_vec();
+        let best = match start_plan {
             Some(mut s) => {
                 s.recompute_cost(&m);
                 if best.cost < s.cost {
@@ -363,6 +416,81 @@ impl SisrRecreate {
                 }
             }
             None => best.to_solution(),
+        };
+        (best, current)
+    }
+
+    /// The sub-solve of a sub-problem holding the whole instance under
+    /// [`SisrParams::whole_run_anneal`]: carries the anneal on from where the last one left it
+    /// when `sub` starts from the solution that one returned.
+    fn solve_whole(
+        &mut self,
+        sub: &SubProblem,
+        deadline: Option<Instant>,
+        rng: &mut SolverRng,
+    ) -> Solution {
+        let start = canonical(sub, sub.current().routes());
+        let mut local = vec![u32::MAX; sub.instance_customers() + 1];
+        for (k, &g) in sub.global_ids().iter().enumerate() {
+            local[g as usize] = k as u32 + 1;
+        }
+        let carried: Option<Vec<Vec<u32>>> = self
+            .carried
+            .take()
+            .filter(|c| c.returned == start)
+            .map(|c| {
+                c.current
+                    .iter()
+                    .map(|r| r.iter().map(|&g| local[g as usize]).collect())
+                    .collect()
+            })
+            .filter(|routes: &Vec<Vec<u32>>| {
+                Solution::new(routes.clone())
+                    .validate(sub.instance())
+                    .is_ok()
+            });
+        let progress = sub.progress();
+        let (best, current) = self.solve_scaled(
+            sub.instance(),
+            Some(sub.current()),
+            deadline,
+            self.temperatures(progress, true),
+            self.budget_share(progress) * self.depth_factor(sub),
+            carried.as_deref(),
+            &mut SolverRng::seed_from_u64(rng.random()),
+        );
+        let global = |routes: &[Vec<u32>]| -> Vec<Vec<u32>> {
+            routes
+                .iter()
+                .map(|r| {
+                    r.iter()
+                        .map(|&c| sub.global_ids()[c as usize - 1])
+                        .collect()
+                })
+                .collect()
+        };
+        self.carried = Some(Carried {
+            returned: canonical(sub, best.routes()),
+            current: global(&current),
+        });
+        best
+    }
+
+    /// The start and end temperatures of a sub-problem cut at `progress`, holding the whole
+    /// instance or not (see [`SisrParams::run_cooling`] and [`SisrParams::whole_run_anneal`]).
+    fn temperatures(&self, progress: f64, whole: bool) -> (f64, f64) {
+        let (start, end) = (self.params.start_temperature, self.params.end_temperature);
+        if self.params.whole_run_anneal && whole {
+            let end = if end > 0.0 { end } else { start * 1e-3 };
+            let t = if start > 0.0 {
+                start * (end / start).powf(progress)
+            } else {
+                0.0
+            };
+            (t, t)
+        } else {
+            let scale = self.params.run_cooling.powf(progress);
+            (start * scale, end * scale)
         }
     }
 
@@ -442,19 +570,26 @@ impl Recreate for SisrRecreate {
         deadline: Option<Instant>,
         rng: &mut SolverRng,
     ) -> Result<Vec<Solution>, StrategyError> {
+        if let [sub] = batch
+            && self.params.whole_run_anneal
+            && sub.instance().num_customers() == sub.instance_customers()
+        {
+            return Ok(vec![self.solve_whole(sub, deadline, rng)]);
+        }
         let this = &*self;
         Ok(solve_batch(batch, rng, |sub, rng| {
             let progress = sub.progress();
-            let scale = this.params.run_cooling.powf(progress);
             let budget_factor = this.budget_share(progress) * this.depth_factor(sub);
             this.solve_scaled(
                 sub.instance(),
                 Some(sub.current()),
                 deadline,
-                scale,
+                this.temperatures(progress, false),
                 budget_factor,
+                None,
                 rng,
             )
+            .0
         }))
     }
 }
