@@ -87,23 +87,17 @@ struct Carried {
     current: Vec<Vec<u32>>,
 }
 
-/// `routes` in global ids, each in its lexicographically smaller direction, sorted: equal for
-/// two solutions with the same routes.
-fn canonical(sub: &SubProblem, routes: &[Vec<u32>]) -> Vec<Vec<u32>> {
-    let mut out: Vec<Vec<u32>> = routes
-        .iter()
-        .filter(|r| !r.is_empty())
-        .map(|r| {
-            let forward: Vec<u32> = r
-                .iter()
-                .map(|&c| sub.global_ids()[c as usize - 1])
-                .collect();
-            let backward: Vec<u32> = forward.iter().rev().copied().collect();
-            forward.min(backward)
-        })
-        .collect();
-    out.sort_unstable();
-    out
+/// `routes`, each in its lexicographically smaller direction, sorted: equal for two solutions
+/// with the same routes.
+fn canonical(mut routes: Vec<Vec<u32>>) -> Vec<Vec<u32>> {
+    routes.retain(|r| !r.is_empty());
+    for r in &mut routes {
+        if r.iter().rev().lt(r.iter()) {
+            r.reverse();
+        }
+    }
+    routes.sort_unstable();
+    routes
 }
 
 /// Parameters of [`SisrRecreate`], each with its default and range; the ranges are checked by
@@ -429,7 +423,7 @@ impl SisrRecreate {
         deadline: Option<Instant>,
         rng: &mut SolverRng,
     ) -> Solution {
-        let start = canonical(sub, sub.current().routes());
+        let start = sub.lift(sub.current()).map(canonical).ok();
         let mut local = vec![u32::MAX; sub.instance_customers() + 1];
         for (k, &g) in sub.global_ids().iter().enumerate() {
             local[g as usize] = k as u32 + 1;
@@ -437,7 +431,7 @@ impl SisrRecreate {
         let carried: Option<Vec<Vec<u32>>> = self
             .carried
             .take()
-            .filter(|c| c.returned == start)
+            .filter(|c| Some(&c.returned) == start.as_ref())
             .map(|c| {
                 c.current
                     .iter()
@@ -459,20 +453,14 @@ impl SisrRecreate {
             carried.as_deref(),
             &mut SolverRng::seed_from_u64(rng.random()),
         );
-        let global = |routes: &[Vec<u32>]| -> Vec<Vec<u32>> {
-            routes
-                .iter()
-                .map(|r| {
-                    r.iter()
-                        .map(|&c| sub.global_ids()[c as usize - 1])
-                        .collect()
-                })
-                .collect()
-        };
-        self.carried = Some(Carried {
-            returned: canonical(sub, best.routes()),
-            current: global(&current),
-        });
+        self.carried = sub
+            .lift(&best)
+            .and_then(|returned| Ok((returned, sub.lift(&Solution::new(current))?)))
+            .ok()
+            .map(|(returned, current)| Carried {
+                returned: canonical(returned),
+                current,
+            });
         best
     }
 
