@@ -2,6 +2,7 @@
 from __future__ import annotations
 
 import _thread
+import signal
 import threading
 import time as clock
 
@@ -93,11 +94,17 @@ def test_callback_sees_the_events_and_the_trajectory_matches():
 
 def test_keyboard_interrupt_returns_the_best_solution():
     path = DATA / "X-n101-k25.vrp"
-    timer = threading.Timer(1.5, _thread.interrupt_main)
-    timer.start()
-    started = clock.monotonic()
-    result = nrr.solve(path, time=120)
-    timer.join()
+    # Python leaves SIGINT ignored when it starts with it ignored (a job started with `&` from a
+    # script), and then `interrupt_main` does nothing: the test installs the usual handler.
+    inherited = signal.signal(signal.SIGINT, signal.default_int_handler)
+    try:
+        timer = threading.Timer(1.5, _thread.interrupt_main)
+        timer.start()
+        started = clock.monotonic()
+        result = nrr.solve(path, time=120)
+        timer.join()
+    finally:
+        signal.signal(signal.SIGINT, inherited)
     assert clock.monotonic() - started < 30
     assert result.interrupted
     check_solution(nrr.read_vrp(path), result.routes, result.cost)
