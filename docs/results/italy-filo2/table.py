@@ -7,6 +7,9 @@ same wall second (core second = wall second - FILO2's time before its core, from
 time). Usage: table.py [RESULTS_DIR]"""
 import csv, json, os, statistics, sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from filo2_log import Filo2Log  # noqa: E402
+
 root = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
 anchors = {r["instance"]: r for r in csv.DictReader(open(os.path.join(
     root, "../../../../shared/anchors/filo2-italy-short.csv")))}
@@ -24,27 +27,11 @@ def runs(folder):
 
 def filo2(instance, seed, budget):
     """(cost at core second `budget`, at wall second `budget`, full-run cost, wall seconds)."""
-    log = os.path.join(root, "filo2", f"{instance}-seed{seed}.log")
-    if not os.path.exists(log):
+    path = os.path.join(root, "filo2", f"{instance}-seed{seed}.log")
+    if not os.path.exists(path):
         return None
-    points, wall, final = [], None, None
-    for line in open(log, errors="replace"):
-        f = line.split()
-        if len(f) == 11:
-            try:
-                it, obj, rate = int(f[1]), float(f[2]), float(f[4])
-            except ValueError:
-                continue
-            if rate > 0:
-                points.append((it / rate, obj))
-        elif line.startswith("obj ="):
-            final = float(line.split()[2].rstrip(","))
-        elif line.startswith("wall_s"):
-            wall = float(f[1])
-    core_total = points[-1][0]
-    before_core = wall - core_total
-    at = lambda t: min((o for s, o in points if s <= t), default=None)
-    return at(budget), at(budget - before_core), final, wall
+    log = Filo2Log(path)
+    return log.at_core(budget), log.at_wall(budget), log.final, log.wall
 
 
 one, two = runs("1thread"), runs("2threads")

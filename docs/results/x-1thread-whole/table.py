@@ -8,6 +8,9 @@ convention); its full run's cost and wall time beside. Gaps in % of the BKS.
 Usage: table.py [RESULTS_DIR]"""
 import json, os, statistics, sys
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), ".."))
+from filo2_log import Filo2Log  # noqa: E402
+
 root = sys.argv[1] if len(sys.argv) > 1 else os.path.dirname(os.path.abspath(__file__))
 
 
@@ -23,28 +26,12 @@ def runs(folder):
 
 def filo2(instance, budget):
     """(cost at wall second `budget`, at core second `budget`, full-run cost, wall seconds)."""
-    log = os.path.join(root, "filo2", f"{instance}-seed1.log")
-    if not os.path.exists(log):
+    path = os.path.join(root, "filo2", f"{instance}-seed1.log")
+    if not os.path.exists(path):
         return None
-    points, wall, final = [], None, None
-    for line in open(log, errors="replace"):
-        f = line.split()
-        if len(f) == 11:
-            try:
-                it, obj, rate = int(f[1]), float(f[2]), float(f[4])
-            except ValueError:
-                continue
-            if rate > 0:
-                points.append((it / rate, obj))
-        elif line.startswith("obj ="):
-            final = float(line.split()[2].rstrip(","))
-        elif line.startswith("wall_s"):
-            wall = float(f[1])
-    if not points or wall is None:
-        return None
-    before_core = wall - points[-1][0]
-    at = lambda t: min((o for s, o in points if s <= t), default=points[0][1])
-    return at(budget - before_core), at(budget), final if final else points[-1][1], wall
+    log = Filo2Log(path)
+    first = log.points[0][1]
+    return log.at_wall(budget, first), log.at_core(budget, first), log.final, log.wall
 
 
 whole, base = runs("whole"), runs("base")

@@ -20,6 +20,9 @@ pub(crate) struct Plan {
     /// ends, so `routes[r].len() + 1` entries; empty for an empty route).
     pub edges: Vec<Vec<f64>>,
     pub cost: f64,
+    /// Routes changed by [`Plan::open_route`], [`Plan::insert_at`] and
+    /// [`Plan::remove_positions`] since the list was last taken (for [`Plan::sync_from`]).
+    pub touched: Vec<u32>,
 }
 
 impl Clone for Plan {
@@ -30,6 +33,7 @@ impl Clone for Plan {
             route_of: self.route_of.clone(),
             edges: self.edges.clone(),
             cost: self.cost,
+            touched: self.touched.clone(),
         }
     }
 
@@ -40,6 +44,7 @@ impl Clone for Plan {
         self.route_of.clone_from(&source.route_of);
         self.edges.clone_from(&source.edges);
         self.cost = source.cost;
+        self.touched.clone_from(&source.touched);
     }
 }
 
@@ -52,6 +57,7 @@ impl Plan {
             route_of: vec![UNROUTED; m.num_nodes()],
             edges: Vec::new(),
             cost: 0.0,
+            touched: Vec::new(),
         }
     }
 
@@ -109,6 +115,36 @@ impl Plan {
         )
     }
 
+    /// Records that route `r` changes.
+    fn touch(&mut self, r: usize) {
+        if !self.touched.contains(&(r as u32)) {
+            self.touched.push(r as u32);
+        }
+    }
+
+    /// Makes this plan equal to `source` where the two differ only in `routes` (the routes
+    /// either of them changed since they were equal): copies those routes, their loads, edges
+    /// and customers' places, and the cost, in time linear in those routes only.
+    pub fn sync_from(&mut self, source: &Plan, routes: &[u32]) {
+        let len = source.routes.len();
+        self.routes.resize_with(len, Vec::new);
+        self.edges.resize_with(len, Vec::new);
+        self.loads.resize(len, 0);
+        for &r in routes {
+            let r = r as usize;
+            if r >= len {
+                continue;
+            }
+            self.routes[r].clone_from(&source.routes[r]);
+            self.edges[r].clone_from(&source.edges[r]);
+            self.loads[r] = source.loads[r];
+            for &c in &source.routes[r] {
+                self.route_of[c as usize] = r as u32;
+            }
+        }
+        self.cost = source.cost;
+    }
+
     /// Number of non-empty routes.
     pub fn num_used_routes(&self) -> usize {
         self.routes.iter().filter(|r| !r.is_empty()).count()
@@ -125,6 +161,7 @@ impl Plan {
                 self.routes.len() - 1
             }
         };
+        self.touch(id);
         self.routes[id].push(c);
         self.loads[id] = m.demand(c);
         self.route_of[c as usize] = id as u32;
@@ -136,6 +173,7 @@ impl Plan {
 
     /// Inserts `c` at `pos` of route `r` with known cost change `delta`.
     pub fn insert_at(&mut self, m: &DistanceMatrix, c: u32, r: usize, pos: usize, delta: f64) {
+        self.touch(r);
         let route = &self.routes[r];
         let prev = if pos == 0 { 0 } else { route[pos - 1] };
         let next = route.get(pos).copied().unwrap_or(0);
@@ -157,6 +195,7 @@ impl Plan {
         keep: std::ops::Range<usize>,
         removed: &mut Vec<u32>,
     ) {
+        self.touch(r);
         let before: f64 = self.edges[r].iter().sum();
         let route = &mut self.routes[r];
         let mut write = 0;
@@ -368,5 +407,49 @@ mod tests {
         assert!((rate - 0.05).abs() < 0.005, "rate {rate}");
         let mut never = Blinker::never();
         assert!((0..10_000).all(|_| !never.blink(&mut rng)));
+    }
+
+    #[test]
+    fn syncing_the_touched_routes_makes_two_plans_equal() {
+        use nalgebra::Point2;
+        use nrr_core::{Instance, Metric};
+        let n = 60u32;
+        let mut rng = SolverRng::seed_from_u64(5);
+        let coords = (0..=n)
+            .map(|_| Point2::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
+            .collect();
+        let demands = (0..=n)
+            .map(|i| if i == 0 { 0 } else { 1 + i % 5 })
+            .collect();
+        let inst = Instance::new("sync", coords, demands, 20, Metric::RoundedEuclidean).unwrap();
+        let m = DistanceMatrix::new(&inst);
+        let tours: Vec<Vec<u32>> = (0..12).map(|r| (1 + 5 * r..=5 * r + 5).collect()).collect();
+        let mut plan = Plan::from_routes(&m, &tours);
+        for _ in 0..200 {
+            let mut moved = plan.clone();
+            moved.touched.clear();
+            let mut removed = Vec::new();
+            for _ in 0..3 {
+                let r = rng.random_range(0..moved.routes.len());
+                let len = moved.routes[r].len();
+                if len > 0 {
+                    let first = rng.random_range(0..len);
+                    let last = rng.random_range(first..len) + 1;
+                    moved.remove_positions(&m, r, first..last, 0..0, &mut removed);
+                }
+            }
+            let mut blinker = Blinker::new(0.1, &mut rng);
+            for &c in &removed {
+                moved.insert_cheapest(&m, c, &mut blinker, &mut rng);
+            }
+            let touched = std::mem::take(&mut moved.touched);
+            let mut back = moved.clone();
+            back.sync_from(&plan, &touched);
+            let mut ahead = plan.clone();
+            ahead.sync_from(&moved, &touched);
+            assert_eq!(back, plan);
+            assert_eq!(ahead, moved);
+            plan = moved;
+        }
     }
 }

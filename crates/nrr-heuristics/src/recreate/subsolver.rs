@@ -368,13 +368,15 @@ impl SisrRecreate {
             } else {
                 1.0
             };
+            // `cand` equals `cur` at the top of every iteration: after the move, only the routes
+            // it touched are copied back (from `cur`, or into the old `cur` once accepted).
+            cur.touched.clear();
             let mut cand = cur.clone();
             let mut removed = Vec::with_capacity(4 * self.params.avg_removed as usize + 8);
             for it in 0..iterations {
                 if it % CLOCK_EVERY == 0 && passed(deadline) {
                     break;
                 }
-                cand.clone_from(&cur);
                 removed.clear();
                 self.ruin(&m, &nb, &mut cand, &mut removed, rng);
                 self.sort_removed(&m, &mut removed, rng);
@@ -388,12 +390,16 @@ impl SisrRecreate {
                 } else {
                     cand.cost < cur.cost - eps
                 };
+                let mut touched = std::mem::take(&mut cand.touched);
                 if accept {
                     std::mem::swap(&mut cur, &mut cand);
                     if cur.cost < best.cost - eps {
                         best.clone_from(&cur);
                     }
                 }
+                cand.sync_from(&cur, &touched);
+                touched.clear();
+                cand.touched = touched;
                 temp *= cool;
             }
             polish(&mut best);
