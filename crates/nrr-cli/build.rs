@@ -1,29 +1,50 @@
 //! Embeds the git commit the binary is built from as `NRR_COMMIT` (`git rev-parse HEAD`;
-//! `unknown` outside a git checkout or without git), and has cargo rerun this script when the
-//! checked-out commit changes: when `HEAD`, the branch it names or `packed-refs` changes.
+//! `unknown` outside a git checkout or without git), with `-dirty` appended when a tracked file
+//! the binary is built from ([`BUILT_FROM`]) differs from that commit. Cargo reruns this
+//! script when the checked-out commit changes (`HEAD`, the branch it names or `packed-refs`)
+//! and when anything under those paths does.
 
 use std::fs;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+/// The paths of the workspace (from its root) the binary is built from: a change to a tracked
+/// file under them makes the build `-dirty`.
+const BUILT_FROM: [&str; 3] = ["crates", "Cargo.toml", "Cargo.lock"];
+
 fn main() {
     println!("cargo:rerun-if-changed=build.rs");
     let manifest = PathBuf::from(std::env::var_os("CARGO_MANIFEST_DIR").expect("set by cargo"));
+    let workspace = manifest.join("../..");
     if let Some(git_dir) = find_git_dir(&manifest) {
         for path in watched(&git_dir) {
             println!("cargo:rerun-if-changed={}", path.display());
         }
+        for path in BUILT_FROM {
+            println!("cargo:rerun-if-changed={}", workspace.join(path).display());
+        }
     }
-    let commit = Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .current_dir(&manifest)
-        .output()
-        .ok()
-        .filter(|o| o.status.success())
-        .and_then(|o| String::from_utf8(o.stdout).ok())
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .args(args)
+            .current_dir(&workspace)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .and_then(|o| String::from_utf8(o.stdout).ok())
+    };
+    let commit = git(&["rev-parse", "HEAD"])
         .map(|s| s.trim().to_string())
-        .filter(|s| !s.is_empty() && s.chars().all(|c| c.is_ascii_hexdigit()))
-        .unwrap_or_else(|| "unknown".to_string());
+        .filter(|s| !s.is_empty() && s.chars().all(|c| c.is_ascii_hexdigit()));
+    let commit = match commit {
+        Some(c) => {
+            let mut status = vec!["status", "--porcelain", "--untracked-files=no", "--"];
+            status.extend(BUILT_FROM);
+            let dirty = git(&status).is_none_or(|changes| !changes.trim().is_empty());
+            if dirty { format!("{c}-dirty") } else { c }
+        }
+        None => "unknown".to_string(),
+    };
     println!("cargo:rustc-env=NRR_COMMIT={commit}");
 }
 

@@ -14,8 +14,9 @@ pub const CONFIG_HASH_DIGITS: usize = 16;
 pub struct Provenance {
     /// The version of the `nrr` binary (its crate version).
     pub version: String,
-    /// The git commit the binary was built from (`git rev-parse HEAD` at build time), or
-    /// `unknown` for a build outside a git checkout or without git.
+    /// The git commit the binary was built from (`git rev-parse HEAD` at build time), with
+    /// `-dirty` appended when tracked files under `crates/`, `Cargo.toml` or `Cargo.lock`
+    /// differed from it, or `unknown` for a build outside a git checkout or without git.
     pub commit: String,
     /// Threads of the rayon pool the run used.
     pub threads: usize,

@@ -112,15 +112,25 @@ fn the_summary_names_the_build_the_machine_and_the_configuration() {
     assert_eq!(rr["threads"], 3, "the rayon pool of the run");
     assert_eq!(run(&["--method", "rr"], "1")["threads"], 1);
     let commit = rr["commit"].as_str().unwrap();
-    let head = std::process::Command::new("git")
-        .args(["rev-parse", "HEAD"])
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .ok()
-        .filter(|o| o.status.success());
-    match head {
-        // Built in this checkout: the commit it was built from, which is the one checked out.
-        Some(head) => assert_eq!(commit, String::from_utf8_lossy(&head.stdout).trim()),
+    let git = |args: &[&str]| {
+        std::process::Command::new("git")
+            .args(args)
+            .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    match git(&["rev-parse", "HEAD"]) {
+        // Built in this checkout: the commit it was built from, which is the one checked out,
+        // marked `-dirty` where the sources it is built from differ from it.
+        Some(head) => {
+            let status = ["status", "--porcelain", "--untracked-files=no", "--"];
+            let changes = git(&[&status[..], &["crates", "Cargo.toml", "Cargo.lock"]].concat());
+            let dirty = changes.is_none_or(|c| !c.is_empty());
+            let expected = if dirty { format!("{head}-dirty") } else { head };
+            assert_eq!(commit, expected);
+        }
         None => assert_eq!(commit, "unknown"),
     }
     let cpu = rr["cpu"].as_str().unwrap();
