@@ -4,7 +4,8 @@ folder per instance) beside two threads at 600 s (../x-600s-deepen). Gaps in % o
 import json, os, statistics
 
 here = os.path.dirname(os.path.abspath(__file__))
-two = {json.loads(l)["instance"]: json.loads(l) for l in open(os.path.join(here, "..", "x-600s-deepen", "runs.jsonl"))}
+records = map(json.loads, open(os.path.join(here, "..", "x-600s-deepen", "runs.jsonl")))
+two = {r["instance"]: r for r in records}
 print("| instance | 1 thread, 600 s | iterations | 2 threads, 600 s (x-600s-deepen) |")
 print("|---|--:|--:|--:|")
 one_gaps, two_gaps = [], []

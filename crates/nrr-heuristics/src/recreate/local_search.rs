@@ -339,20 +339,8 @@ impl<'a, D: Distances> LocalSearch<'a, D> {
 #[cfg(test)]
 mod tests {
     use super::super::matrix::{DistanceMatrix, InstanceDistances};
+    use super::super::random_instance;
     use super::*;
-    use nalgebra::Point2;
-    use nrr_core::{Instance, Metric};
-    use rand::{Rng, SeedableRng};
-
-    fn random_instance(n: usize, seed: u64) -> Instance {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-        let coords = (0..=n)
-            .map(|_| Point2::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
-            .collect();
-        let mut demands: Vec<u32> = (0..=n).map(|_| rng.random_range(1..10)).collect();
-        demands[0] = 0;
-        Instance::new("ls", coords, demands, 30, Metric::RoundedEuclidean).unwrap()
-    }
 
     #[test]
     fn local_search_keeps_feasibility_and_tracks_cost() {

@@ -46,3 +46,25 @@ where
         .map(|(sub, seed)| solve(sub, &mut SolverRng::seed_from_u64(seed)))
         .collect()
 }
+
+/// A random instance for the unit tests of this module: `n` customers uniform in
+/// [0, 1000)², demands 1–9, capacity 30, rounded Euclidean distances.
+#[cfg(test)]
+fn random_instance(n: usize, seed: u64) -> nrr_core::Instance {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    let coords = (0..=n)
+        .map(|_| {
+            nalgebra::Point2::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0))
+        })
+        .collect();
+    let mut demands: Vec<u32> = (0..=n).map(|_| rng.random_range(1..10)).collect();
+    demands[0] = 0;
+    nrr_core::Instance::new(
+        "random",
+        coords,
+        demands,
+        30,
+        nrr_core::Metric::RoundedEuclidean,
+    )
+    .expect("a valid instance")
+}

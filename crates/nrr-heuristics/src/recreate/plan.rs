@@ -411,19 +411,11 @@ mod tests {
 
     #[test]
     fn syncing_the_touched_routes_makes_two_plans_equal() {
-        use nalgebra::Point2;
-        use nrr_core::{Instance, Metric};
-        let n = 60u32;
+        let inst = super::super::random_instance(60, 5);
         let mut rng = SolverRng::seed_from_u64(5);
-        let coords = (0..=n)
-            .map(|_| Point2::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
-            .collect();
-        let demands = (0..=n)
-            .map(|i| if i == 0 { 0 } else { 1 + i % 5 })
-            .collect();
-        let inst = Instance::new("sync", coords, demands, 20, Metric::RoundedEuclidean).unwrap();
         let m = DistanceMatrix::new(&inst);
-        let tours: Vec<Vec<u32>> = (0..12).map(|r| (1 + 5 * r..=5 * r + 5).collect()).collect();
+        // Tours of three customers: at most 27 of the capacity of 30.
+        let tours: Vec<Vec<u32>> = (0..20).map(|r| (1 + 3 * r..=3 * r + 3).collect()).collect();
         let mut plan = Plan::from_routes(&m, &tours);
         for _ in 0..200 {
             let mut moved = plan.clone();

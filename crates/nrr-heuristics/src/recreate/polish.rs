@@ -83,21 +83,8 @@ impl LocalSearchPolish {
 
 #[cfg(test)]
 mod tests {
+    use super::super::random_instance;
     use super::*;
-    use nalgebra::Point2;
-    use nrr_core::Metric;
-    use rand::{Rng, SeedableRng};
-    use rand_chacha::ChaCha8Rng;
-
-    fn random_instance(n: usize, seed: u64) -> Instance {
-        let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let pts = (0..=n)
-            .map(|_| Point2::new(rng.random_range(0.0..1000.0), rng.random_range(0.0..1000.0)))
-            .collect();
-        let mut demands: Vec<u32> = (0..=n).map(|_| rng.random_range(1..10)).collect();
-        demands[0] = 0;
-        Instance::new("r", pts, demands, 30, Metric::RoundedEuclidean).unwrap()
-    }
 
     #[test]
     fn polished_solutions_are_feasible_and_never_worse() {
