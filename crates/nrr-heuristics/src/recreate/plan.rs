@@ -248,13 +248,7 @@ impl Plan {
             if route.is_empty() || self.loads[r] + demand > cap {
                 continue;
             }
-            let edges = &self.edges[r];
-            let found = if blinker.skip_clear(route.len() + 1) {
-                cheapest_position(dc, route, edges)
-            } else {
-                cheapest_position_blinking(dc, route, edges, blinker, rng)
-            };
-            if let Some((pos, delta)) = found
+            if let Some((pos, delta)) = cheapest_position(dc, route, &self.edges[r], blinker, rng)
                 && delta < best_delta
             {
                 best_delta = delta;
@@ -280,51 +274,67 @@ impl Plan {
     }
 }
 
-/// The cheapest position to insert the customer whose distance row is `dc` into `route`.
-#[inline]
+/// The cheapest position to insert the customer whose distance row is `dc` into `route`,
+/// each position skipped by the blinker. The positions between two blinks are scanned by one
+/// tight loop ([`cheapest_in`]): the same positions, in the same order, as asking the blinker
+/// position by position, so the same result and the same draws of `rng`.
 fn cheapest_position<T: Copy + Into<f64>>(
-    dc: &[T],
-    route: &[u32],
-    edges: &[f64],
-) -> Option<(usize, f64)> {
-    let mut best = (0, f64::INFINITY);
-    let mut d_prev = dc[0].into();
-    let edges = &edges[..route.len() + 1];
-    for (pos, &next) in route.iter().enumerate() {
-        let d_next = dc[next as usize].into();
-        let delta = d_prev + d_next - edges[pos];
-        if delta < best.1 {
-            best = (pos, delta);
-        }
-        d_prev = d_next;
-    }
-    let delta = d_prev + dc[0].into() - edges[route.len()];
-    if delta < best.1 {
-        best = (route.len(), delta);
-    }
-    best.1.is_finite().then_some(best)
-}
-
-/// [`cheapest_position`] with each position skipped by the blinker.
-fn cheapest_position_blinking<T: Copy + Into<f64>>(
     dc: &[T],
     route: &[u32],
     edges: &[f64],
     blinker: &mut Blinker,
     rng: &mut SolverRng,
 ) -> Option<(usize, f64)> {
+    let positions = route.len() + 1;
     let mut best = (0, f64::INFINITY);
-    let mut prev = 0u32;
-    for (pos, &next) in route.iter().chain(std::iter::once(&0)).enumerate() {
-        if !blinker.blink(rng) {
-            let delta = dc[prev as usize].into() + dc[next as usize].into() - edges[pos];
-            if delta < best.1 {
-                best = (pos, delta);
-            }
+    let mut pos = 0;
+    while pos < positions {
+        let clear = blinker.take_clear(positions - pos);
+        cheapest_in(dc, route, edges, pos..pos + clear, &mut best);
+        pos += clear;
+        if pos < positions {
+            // The next position blinks: skip it.
+            blinker.blink(rng);
+            pos += 1;
         }
-        prev = next;
     }
     best.1.is_finite().then_some(best)
+}
+
+/// Lowers `best` to the cheapest of the insertion positions `span` of `route` (position `p`
+/// lies between the node before it, the depot for `p = 0`, and `route[p]`, the depot for
+/// `p = route.len()`), keeping the first of equal ones.
+#[inline]
+fn cheapest_in<T: Copy + Into<f64>>(
+    dc: &[T],
+    route: &[u32],
+    edges: &[f64],
+    span: std::ops::Range<usize>,
+    best: &mut (usize, f64),
+) {
+    if span.is_empty() {
+        return;
+    }
+    let len = route.len();
+    let mut d_prev = match span.start {
+        0 => dc[0].into(),
+        p => dc[route[p - 1] as usize].into(),
+    };
+    let inner = span.start..span.end.min(len);
+    for ((pos, &next), &edge) in inner.clone().zip(&route[inner.clone()]).zip(&edges[inner]) {
+        let d_next = dc[next as usize].into();
+        let delta = d_prev + d_next - edge;
+        if delta < best.1 {
+            *best = (pos, delta);
+        }
+        d_prev = d_next;
+    }
+    if span.end > len {
+        let delta = d_prev + dc[0].into() - edges[len];
+        if delta < best.1 {
+            *best = (len, delta);
+        }
+    }
 }
 
 /// Skips insertion positions independently with a fixed probability ("blinks"), drawing the
@@ -367,17 +377,13 @@ impl Blinker {
         }
     }
 
-    /// If none of the next `positions` positions blinks, consumes them and returns `true`;
-    /// otherwise changes nothing and returns `false`.
+    /// Consumes the positions before the next blink, at most `positions` of them, and returns
+    /// how many it consumed (the position after them, if any of the `positions`, blinks).
     #[inline]
-    pub fn skip_clear(&mut self, positions: usize) -> bool {
-        let positions = positions as u64;
-        if self.left >= positions {
-            self.left -= positions;
-            true
-        } else {
-            false
-        }
+    pub fn take_clear(&mut self, positions: usize) -> usize {
+        let clear = self.left.min(positions as u64);
+        self.left -= clear;
+        clear as usize
     }
 
     /// Whether the next position is skipped.
@@ -407,6 +413,50 @@ mod tests {
         assert!((rate - 0.05).abs() < 0.005, "rate {rate}");
         let mut never = Blinker::never();
         assert!((0..10_000).all(|_| !never.blink(&mut rng)));
+    }
+
+    /// Position by position, asking the blinker at each: what [`cheapest_position`] must equal.
+    fn cheapest_position_one_by_one(
+        dc: &[u16],
+        route: &[u32],
+        edges: &[f64],
+        blinker: &mut Blinker,
+        rng: &mut SolverRng,
+    ) -> Option<(usize, f64)> {
+        let mut best = (0, f64::INFINITY);
+        let mut prev = 0u32;
+        for (pos, &next) in route.iter().chain(std::iter::once(&0)).enumerate() {
+            if !blinker.blink(rng) {
+                let delta =
+                    f64::from(dc[prev as usize]) + f64::from(dc[next as usize]) - edges[pos];
+                if delta < best.1 {
+                    best = (pos, delta);
+                }
+            }
+            prev = next;
+        }
+        best.1.is_finite().then_some(best)
+    }
+
+    #[test]
+    fn scanning_between_blinks_sees_the_positions_one_by_one_would() {
+        let mut rng = SolverRng::seed_from_u64(8);
+        for rate in [0.0, 0.01, 0.2, 0.9] {
+            let (mut fast_rng, mut slow_rng) = (rng.clone(), rng.clone());
+            let mut fast = Blinker::new(rate, &mut fast_rng);
+            let mut slow = Blinker::new(rate, &mut slow_rng);
+            for _ in 0..2000 {
+                // Few distinct distances, so that ties occur and the first must be kept.
+                let dc: Vec<u16> = (0..50).map(|_| rng.random_range(0..6)).collect();
+                let len = rng.random_range(0..30);
+                let route: Vec<u32> = (0..len).map(|_| rng.random_range(1..50)).collect();
+                let edges: Vec<f64> = (0..=len).map(|_| rng.random_range(0..4) as f64).collect();
+                let a = cheapest_position(&dc, &route, &edges, &mut fast, &mut fast_rng);
+                let b = cheapest_position_one_by_one(&dc, &route, &edges, &mut slow, &mut slow_rng);
+                assert_eq!(a, b, "rate {rate}, route {route:?}");
+            }
+            assert_eq!(fast_rng.random::<u64>(), slow_rng.random::<u64>());
+        }
     }
 
     #[test]
