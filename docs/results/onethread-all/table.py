@@ -6,7 +6,8 @@ of ../x-1thread-whole come from there (its whole/ runs, the same preset, and its
 the others from nrr/ and filo2/ here. FILO2's cost at nrr's budget is read from its log at the
 same wall second and at the same core second (../filo2_log.py); its full run's cost and wall
 time beside, and its published 10-seed mean gap. Gaps in % of the BKS.
-Usage: table.py [SEED]"""
+Usage: table.py [SEED] [DIR]: DIR (default: this folder) holds nrr/ and filo2/ of another run of
+run.sh, e.g. ../belgium-1thread-scan; the x-1thread-whole runs are added only to this folder's."""
 import csv, json, os, statistics, sys
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -14,11 +15,12 @@ sys.path.insert(0, os.path.join(here, ".."))
 from filo2_log import Filo2Log  # noqa: E402
 
 seed = int(sys.argv[1]) if len(sys.argv) > 1 else 1
+root = os.path.abspath(sys.argv[2]) if len(sys.argv) > 2 else here
 anchors = os.path.join(here, "..", "..", "..", "..", "shared", "anchors")
+whole = [(os.path.join(here, "..", "x-1thread-whole"), "whole")] if root == here else []
 SETS = {
-    "X": ("filo2-x-n501-short.csv", [(os.path.join(here, "..", "x-1thread-whole"), "whole"),
-                                     (here, "nrr")]),
-    "Belgium": ("filo2-belgium-short.csv", [(here, "nrr")]),
+    "X": ("filo2-x-n501-short.csv", whole + [(root, "nrr")]),
+    "Belgium": ("filo2-belgium-short.csv", [(root, "nrr")]),
 }
 
 

@@ -1,0 +1,49 @@
+#!/usr/bin/env python3
+"""Seeds 1-3 on the 11 instances of issue 31's table, one thread each beside FILO2: our gap per
+seed and its mean against FILO2's at the same wall second (read from its log, ../filo2_log.py).
+Belgium from ../belgium-1thread-scan (all three seeds); X seed 1 from ../x-1thread-whole (its
+whole/ runs), seeds 2-3 from ../x-1thread-seeds. Gaps in % of the BKS. Usage: seeds.py"""
+import json, os, statistics, sys
+
+here = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(here, ".."))
+from filo2_log import Filo2Log  # noqa: E402
+
+res = os.path.join(here, "..")
+X = ["X-n513-k21", "X-n573-k30", "X-n716-k35", "X-n749-k98", "X-n895-k37", "X-n1001-k43"]
+BELGIUM = ["Leuven2", "Antwerp1", "Ghent2", "Brussels2", "Flanders2"]
+SOURCES = [("x-1thread-whole", "whole", {1}), ("x-1thread-seeds", "nrr", {2, 3}),
+           ("belgium-1thread-scan", "nrr", {1, 2, 3})]
+gap = lambda cost, bks: 100.0 * (cost - bks) / bks
+
+found = {}  # (instance, seed) -> (ours, FILO2 at the same wall second)
+for folder, sub, seeds in SOURCES:
+    path = os.path.join(res, folder, sub, "runs.jsonl")
+    if not os.path.exists(path):
+        continue
+    for line in open(path):
+        r = json.loads(line)
+        if r["seed"] not in seeds:
+            continue
+        log_path = os.path.join(res, folder, "filo2", f"{r['instance']}-seed{r['seed']}.log")
+        try:
+            log = Filo2Log(log_path)
+        except (OSError, ValueError):  # not run, or still running
+            continue
+        filo = gap(log.at_wall(r["budget_s"], log.points[0][1]), r["bks"])
+        found[(r["instance"], r["seed"])] = (r["gap_percent"], filo)
+
+print("| instance | nrr seeds 1 / 2 / 3 | nrr mean | FILO2 same second, seeds 1 / 2 / 3 | FILO2 mean |")
+print("|---|--:|--:|--:|--:|")
+means = []
+for inst in X + BELGIUM:
+    runs = [found[(inst, s)] for s in (1, 2, 3) if (inst, s) in found]
+    if not runs:
+        continue
+    ours, filo = [r[0] for r in runs], [r[1] for r in runs]
+    means.append((statistics.mean(ours), statistics.mean(filo), len(runs)))
+    fmt = lambda v: " / ".join(f"{x:.3f}" for x in v)
+    print(f"| {inst} | {fmt(ours)} | {means[-1][0]:.3f} | {fmt(filo)} | {means[-1][1]:.3f} |")
+ahead = sum(o < f for o, f, _ in means)
+print(f"\nnrr's mean below FILO2's on {ahead} of {len(means)} "
+      f"(seeds per instance: {sorted({n for _, _, n in means})})")
