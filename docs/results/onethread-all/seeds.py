@@ -44,6 +44,12 @@ for inst in X + BELGIUM:
     means.append((statistics.mean(ours), statistics.mean(filo), len(runs)))
     fmt = lambda v: " / ".join(f"{x:.3f}" for x in v)
     print(f"| {inst} | {fmt(ours)} | {means[-1][0]:.3f} | {fmt(filo)} | {means[-1][1]:.3f} |")
+for name, group in (("X", X), ("Belgium", BELGIUM)):
+    rows = [m for inst, m in zip([i for i in X + BELGIUM if any((i, s) in found for s in (1, 2, 3))],
+                                 means) if inst in group]
+    if rows:
+        print(f"| mean of the {len(rows)} {name} | | {statistics.mean(r[0] for r in rows):.3f} | "
+              f"| {statistics.mean(r[1] for r in rows):.3f} |")
 ahead = sum(o < f for o, f, _ in means)
 print(f"\nnrr's mean below FILO2's on {ahead} of {len(means)} "
       f"(seeds per instance: {sorted({n for _, _, n in means})})")
