@@ -35,21 +35,20 @@ for folder, sub, seeds in SOURCES:
 
 print("| instance | nrr seeds 1 / 2 / 3 | nrr mean | FILO2 same second, seeds 1 / 2 / 3 | FILO2 mean |")
 print("|---|--:|--:|--:|--:|")
-means = []
+means = {}  # instance -> (our mean, FILO2's mean, seeds)
+fmt = lambda v: " / ".join(f"{x:.3f}" for x in v)
 for inst in X + BELGIUM:
     runs = [found[(inst, s)] for s in (1, 2, 3) if (inst, s) in found]
     if not runs:
         continue
     ours, filo = [r[0] for r in runs], [r[1] for r in runs]
-    means.append((statistics.mean(ours), statistics.mean(filo), len(runs)))
-    fmt = lambda v: " / ".join(f"{x:.3f}" for x in v)
-    print(f"| {inst} | {fmt(ours)} | {means[-1][0]:.3f} | {fmt(filo)} | {means[-1][1]:.3f} |")
+    means[inst] = (statistics.mean(ours), statistics.mean(filo), len(runs))
+    print(f"| {inst} | {fmt(ours)} | {means[inst][0]:.3f} | {fmt(filo)} | {means[inst][1]:.3f} |")
 for name, group in (("X", X), ("Belgium", BELGIUM)):
-    rows = [m for inst, m in zip([i for i in X + BELGIUM if any((i, s) in found for s in (1, 2, 3))],
-                                 means) if inst in group]
+    rows = [means[inst] for inst in group if inst in means]
     if rows:
         print(f"| mean of the {len(rows)} {name} | | {statistics.mean(r[0] for r in rows):.3f} | "
               f"| {statistics.mean(r[1] for r in rows):.3f} |")
-ahead = sum(o < f for o, f, _ in means)
+ahead = sum(o < f for o, f, _ in means.values())
 print(f"\nnrr's mean below FILO2's on {ahead} of {len(means)} "
-      f"(seeds per instance: {sorted({n for _, _, n in means})})")
+      f"(seeds per instance: {sorted({n for _, _, n in means.values()})})")

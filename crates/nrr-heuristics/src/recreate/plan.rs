@@ -293,8 +293,9 @@ fn cheapest_position<T: Copy + Into<f64>>(
         cheapest_in(dc, route, edges, pos..pos + clear, &mut best);
         pos += clear;
         if pos < positions {
-            // The next position blinks: skip it.
-            blinker.blink(rng);
+            // The next position blinks (none was left clear before it): skip it.
+            let blinked = blinker.blink(rng);
+            debug_assert!(blinked);
             pos += 1;
         }
     }
