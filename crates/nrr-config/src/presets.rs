@@ -23,7 +23,10 @@ pub enum Preset {
     /// three savings starts with radial weights 0, 1 and 2 (`NRR_HEURISTIC_SAVINGS_MU`), each
     /// improved by a granular local search over the whole instance, or the sweep's improved the
     /// same way where it costs at most 15 % more (`NRR_HEURISTIC_SWEEP_WITHIN`; built only up
-    /// to 30,000 customers, `NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS`), disjoint
+    /// to 30,000 customers, `NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS`), then routes removed by
+    /// ejection chains towards the bound the total demand sets while each removal makes it
+    /// cheaper, where routes are long (`NRR_HEURISTIC_FEWER_ROUTES_MIN_ROUTE_CUSTOMERS`; up to
+    /// 30,000 customers, `NRR_HEURISTIC_FEWER_ROUTES_MAX_CUSTOMERS`), disjoint
     /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
     /// rule: 200 customers, at least 16 tours up to 1/8 of the customers), random scores,
     /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
@@ -119,6 +122,28 @@ const NRR_HEURISTIC_SWEEP_WITHIN: f64 = 0.15;
 /// search: 4,639,937,899 at 60 s instead of 4,621,863,422
 /// (`docs/experiments/2026-12-21-italy-filo2.md`).
 const NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS: usize = 30_000;
+
+/// Fewest customers per route (on average) for which `nrr-heuristic` removes routes from its
+/// start by ejection chains (`FewerRoutes`: a route fewer, improved by the local search, kept
+/// while it costs less than the start). On long routes a run keeps about its start's count:
+/// an SG of 16 routes of ~90 customers seldom has the room to close one. Ghent2 (99.9 % of its
+/// capacity used) ended with 111 routes from the savings and sweep starts, one above the bound
+/// that FILO2 and the BKS reach; its start with 110 routes is 0.3 % cheaper. On short routes the
+/// search closes surplus routes itself (X-n524-k153 starts with 175 and ends with 155 either
+/// way), and the chains' start is only another start. Seed 1 at FILO2's short-run times, with
+/// and without the removal (one thread: side by side, with `max_increase = 0.02`, which gives
+/// these instances the same starts; two threads: one after the other):
+/// Ghent2 (91 per route) 2.18 → 1.58 % on one thread (seed 2: 2.23 → 1.63), 1.79 → 1.50 % on
+/// two; Brussels2 (82) 2.09 → 1.85 / 1.71 → 1.34 %; Flanders2 (116) 1.84 → 1.58 / 1.33 → 1.27 %;
+/// but Antwerp2 (58) 0.94 → 1.07 / 0.82 → 1.03 % (back at 121 routes from 120) and Leuven1 (15)
+/// 0.24 → 0.42 / 0.21 → 0.30 %; the 18 X instances of n ≥ 501 whose start it changes (≤ 40 per
+/// route) 0.423 → 0.429 % on one thread, within seed noise
+/// (`docs/experiments/2026-12-21-one-core.md`).
+const NRR_HEURISTIC_FEWER_ROUTES_MIN_ROUTE_CUSTOMERS: f64 = 70.0;
+
+/// Largest instance, in customers, whose start `nrr-heuristic` reduces by ejection chains: the
+/// largest measured (Belgium); each route removed costs a local search of the whole instance.
+const NRR_HEURISTIC_FEWER_ROUTES_MAX_CUSTOMERS: usize = 30_000;
 
 /// Ruins of `nrr-heuristic`'s sub-solver that grow with long tours: the SISR string length and
 /// mean ruin size (10 and 10) are scaled up to a quarter of the SG's mean tour length (no change
@@ -226,6 +251,11 @@ impl Preset {
                             max_customers: Some(NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS),
                         },
                     )),
+                    fewer_routes: Some(FewerRoutesParams {
+                        max_customers: Some(NRR_HEURISTIC_FEWER_ROUTES_MAX_CUSTOMERS),
+                        min_route_customers: NRR_HEURISTIC_FEWER_ROUTES_MIN_ROUTE_CUSTOMERS,
+                        ..FewerRoutesParams::default()
+                    }),
                     ..savings
                 },
                 loop_of(

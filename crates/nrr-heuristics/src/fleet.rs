@@ -72,6 +72,15 @@ pub struct FewerRoutesParams {
     /// `1 + max_increase`, >= 0 (default 0: only if it is cheaper). A route fewer can pay
     /// later, once the search has smoothed what the chains left.
     pub max_increase: f64,
+    /// Routes are removed only on instances of at most this many customers, >= 1 (default: on
+    /// every instance). Above it `init`'s solution is returned as it is: each removed route
+    /// costs a local search over the whole instance.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_customers: Option<usize>,
+    /// Routes are removed only where `init`'s routes hold at least this many customers on
+    /// average, >= 0 (default 0: wherever the start has more routes than the bound). Short
+    /// routes the search closes by itself.
+    pub min_route_customers: f64,
 }
 
 impl Default for FewerRoutesParams {
@@ -79,6 +88,8 @@ impl Default for FewerRoutesParams {
         Self {
             steps_per_customer: 20.0,
             max_increase: 0.0,
+            max_customers: None,
+            min_route_customers: 0.0,
         }
     }
 }
@@ -86,7 +97,12 @@ impl Default for FewerRoutesParams {
 impl Params for FewerRoutesParams {
     fn check(&self, c: &mut Check) -> Result<(), ParamError> {
         c.non_negative("steps_per_customer", self.steps_per_customer)?;
-        c.non_negative("max_increase", self.max_increase)
+        c.non_negative("max_increase", self.max_increase)?;
+        c.non_negative("min_route_customers", self.min_route_customers)?;
+        match self.max_customers {
+            Some(n) => c.at_least("max_customers", n as u64, 1),
+            None => Ok(()),
+        }
     }
 }
 
@@ -124,8 +140,15 @@ impl<I: InitialSolution> InitialSolution for FewerRoutes<I> {
     ) -> Result<Solution, StrategyError> {
         let start = self.init.initial(problem, halt, rng)?;
         let inst = problem.instance();
-        // An infeasible start is left for the engine to report under the init's name.
-        if start.validate(inst).is_err() {
+        // Too large an instance or too short routes keep the start; an infeasible start is
+        // left for the engine to report under the init's name.
+        let too_large = self
+            .params
+            .max_customers
+            .is_some_and(|max| inst.num_customers() > max);
+        let per_route = inst.num_customers() as f64 / start.routes().len().max(1) as f64;
+        let too_short = per_route < self.params.min_route_customers;
+        if too_large || too_short || start.validate(inst).is_err() {
             return Ok(start);
         }
         let total: u64 = (1..inst.num_nodes() as NodeId)
@@ -422,5 +445,47 @@ mod tests {
             )
             .unwrap();
         assert!(s.cost(inst) < singletons.cost(inst));
+    }
+
+    #[test]
+    fn too_large_an_instance_or_too_short_routes_keep_the_start() {
+        let problem = Problem::new(ring(60, 7));
+        let run = |max_customers| {
+            let params = FewerRoutesParams {
+                max_customers,
+                ..FewerRoutesParams::default()
+            };
+            FewerRoutes::new(Singletons, params)
+                .unwrap()
+                .initial(
+                    &problem,
+                    &nrr_core::Halt::never(),
+                    &mut SolverRng::seed_from_u64(1),
+                )
+                .unwrap()
+                .routes()
+                .len()
+        };
+        assert_eq!(run(Some(59)), 60);
+        assert!(run(Some(60)) < 60);
+        // Singletons: one customer per route.
+        let short = FewerRoutesParams {
+            min_route_customers: 1.5,
+            ..FewerRoutesParams::default()
+        };
+        let kept = FewerRoutes::new(Singletons, short)
+            .unwrap()
+            .initial(
+                &problem,
+                &nrr_core::Halt::never(),
+                &mut SolverRng::seed_from_u64(1),
+            )
+            .unwrap();
+        assert_eq!(kept.routes().len(), 60);
+        let zero = FewerRoutesParams {
+            max_customers: Some(0),
+            ..FewerRoutesParams::default()
+        };
+        assert!(FewerRoutes::new(Singletons, zero).is_err());
     }
 }

@@ -2,7 +2,12 @@
 """Seeds 1-3 on the 11 instances of issue 31's table, one thread each beside FILO2: our gap per
 seed and its mean against FILO2's at the same wall second (read from its log, ../filo2_log.py).
 Belgium from ../belgium-1thread-scan (all three seeds); X seed 1 from ../x-1thread-whole (its
-whole/ runs), seeds 2-3 from ../x-1thread-seeds. Gaps in % of the BKS. Usage: seeds.py"""
+whole/ runs), seeds 2-3 from ../x-1thread-seeds. Since session 26 the preset removes routes from
+the start where they are long, which changes Ghent2, Brussels2 and Flanders2: their runs come
+from ../belgium-1thread-fewer (seed 1, beside FILO2), ../ghent2-fewer-routes (Ghent2 seed 2) and
+../fewer-routes-1thread/seeds-2-3 (beside the old preset), against the FILO2 logs of
+../belgium-1thread-scan (FILO2 is deterministic per seed). Gaps in % of the BKS.
+Usage: seeds.py [--before] (--before: the preset of session 25, without those runs)"""
 import json, os, statistics, sys
 
 here = os.path.dirname(os.path.abspath(__file__))
@@ -12,20 +17,27 @@ from filo2_log import Filo2Log  # noqa: E402
 res = os.path.join(here, "..")
 X = ["X-n513-k21", "X-n573-k30", "X-n716-k35", "X-n749-k98", "X-n895-k37", "X-n1001-k43"]
 BELGIUM = ["Leuven2", "Antwerp1", "Ghent2", "Brussels2", "Flanders2"]
-SOURCES = [("x-1thread-whole", "whole", {1}), ("x-1thread-seeds", "nrr", {2, 3}),
-           ("belgium-1thread-scan", "nrr", {1, 2, 3})]
+# (folder, runs, seeds, FILO2 logs' folder, instances or None for all)
+SOURCES = [("x-1thread-whole", "whole", {1}, "x-1thread-whole", None),
+           ("x-1thread-seeds", "nrr", {2, 3}, "x-1thread-seeds", None),
+           ("belgium-1thread-scan", "nrr", {1, 2, 3}, "belgium-1thread-scan", None)]
+FEWER = {"Ghent2", "Brussels2", "Flanders2"}
+if "--before" not in sys.argv:
+    SOURCES += [("belgium-1thread-fewer", "nrr", {1}, "belgium-1thread-fewer", FEWER),
+                ("ghent2-fewer-routes", "fewer", {2}, "belgium-1thread-scan", FEWER),
+                ("fewer-routes-1thread/seeds-2-3", "fewer", {2, 3}, "belgium-1thread-scan", FEWER)]
 gap = lambda cost, bks: 100.0 * (cost - bks) / bks
 
 found = {}  # (instance, seed) -> (ours, FILO2 at the same wall second)
-for folder, sub, seeds in SOURCES:
+for folder, sub, seeds, filo_folder, only in SOURCES:
     path = os.path.join(res, folder, sub, "runs.jsonl")
     if not os.path.exists(path):
         continue
     for line in open(path):
         r = json.loads(line)
-        if r["seed"] not in seeds:
+        if r["seed"] not in seeds or (only is not None and r["instance"] not in only):
             continue
-        log_path = os.path.join(res, folder, "filo2", f"{r['instance']}-seed{r['seed']}.log")
+        log_path = os.path.join(res, filo_folder, "filo2", f"{r['instance']}-seed{r['seed']}.log")
         try:
             log = Filo2Log(log_path)
         except (OSError, ValueError):  # not run, or still running
