@@ -4,9 +4,7 @@ seed and its mean against FILO2's at the same wall second (read from its log, ..
 Belgium from ../belgium-1thread-scan (all three seeds); X seed 1 from ../x-1thread-whole (its
 whole/ runs), seeds 2-3 from ../x-1thread-seeds. Since session 26 the preset removes routes from
 the start where they are long, which changes Ghent2, Brussels2 and Flanders2: their runs come
-from ../belgium-1thread-fewer (seed 1, beside FILO2), ../ghent2-fewer-routes (Ghent2 seed 2) and
-../fewer-routes-1thread/seeds-2-3 (beside the old preset), against the FILO2 logs of
-../belgium-1thread-scan (FILO2 is deterministic per seed). Gaps in % of the BKS.
+from ../belgium-1thread-fewer (seeds 1-3, each beside its FILO2 run). Gaps in % of the BKS.
 Usage: seeds.py [--before] (--before: the preset of session 25, without those runs)"""
 import json, os, statistics, sys
 
@@ -23,9 +21,7 @@ SOURCES = [("x-1thread-whole", "whole", {1}, "x-1thread-whole", None),
            ("belgium-1thread-scan", "nrr", {1, 2, 3}, "belgium-1thread-scan", None)]
 FEWER = {"Ghent2", "Brussels2", "Flanders2"}
 if "--before" not in sys.argv:
-    SOURCES += [("belgium-1thread-fewer", "nrr", {1}, "belgium-1thread-fewer", FEWER),
-                ("ghent2-fewer-routes", "fewer", {2}, "belgium-1thread-scan", FEWER),
-                ("fewer-routes-1thread/seeds-2-3", "fewer", {2, 3}, "belgium-1thread-scan", FEWER)]
+    SOURCES += [("belgium-1thread-fewer", "nrr", {1, 2, 3}, "belgium-1thread-fewer", FEWER)]
 gap = lambda cost, bks: 100.0 * (cost - bks) / bks
 
 found = {}  # (instance, seed) -> (ours, FILO2 at the same wall second)
