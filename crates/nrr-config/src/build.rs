@@ -130,26 +130,39 @@ fn build_init(init: &InitConfig) -> Result<Box<dyn InitialSolution + 'static>, C
             None => construction(c)?,
         })
     };
-    // Savings with several radial weights: the cheapest of them, each improved.
-    let improved = |c: &Construction| -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
-        match c {
-            Construction::Savings(p) if p.mu.values().len() > 1 => {
-                let each = h::Savings::new(p.clone())?
+    // Savings with several radial weights is one start per weight.
+    let starts =
+        |c: &Construction| -> Result<Vec<Box<dyn InitialSolution + 'static>>, ConfigError> {
+            match c {
+                Construction::Savings(p) if p.mu.values().len() > 1 => h::Savings::new(p.clone())?
                     .split_weights()
                     .into_iter()
-                    .map(|s| one(&Construction::Savings(s.params().clone())));
-                Ok(Box::new(h::Cheapest::new(each.collect::<Result<_, _>>()?)))
+                    .map(|s| one(&Construction::Savings(s.params().clone())))
+                    .collect(),
+                _ => Ok(vec![one(c)?]),
             }
-            _ => one(c),
-        }
-    };
+        };
+    // Several starts: the cheapest of them, each improved.
+    let improved =
+        |cs: &[&Construction]| -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
+            let mut all = Vec::new();
+            for c in cs {
+                all.extend(starts(c)?);
+            }
+            Ok(match all.len() {
+                1 => all.pop().expect("one start"),
+                _ => Box::new(h::Cheapest::new(all)),
+            })
+        };
+    let mut main = vec![&init.construction];
+    main.extend(&init.extra_starts);
     let built: Box<dyn InitialSolution + 'static> = match &init.alternative {
         Some(a) => Box::new(h::Alternative::new(
-            improved(&init.construction)?,
-            improved(&a.construction)?,
+            improved(&main)?,
+            improved(&[&a.construction])?,
             a.params,
         )?),
-        None => improved(&init.construction)?,
+        None => improved(&main)?,
     };
     Ok(match &init.fewer_routes {
         Some(f) => Box::new(

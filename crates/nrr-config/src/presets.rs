@@ -20,8 +20,10 @@ pub enum Preset {
     /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheapest of
-    /// three savings starts with radial weights 0, 1 and 2 (`NRR_HEURISTIC_SAVINGS_MU`), each
-    /// improved by a granular local search over the whole instance, or the sweep's improved the
+    /// three savings starts, radial weights 0 and 1 over 1,000 candidate neighbours
+    /// (`NRR_HEURISTIC_SAVINGS_MU`, `NRR_HEURISTIC_SAVINGS_NEIGHBOURS`) and 2 over the problem's
+    /// 40 (`NRR_HEURISTIC_SAVINGS_SHORT_MU`), each improved by a granular local search over
+    /// the whole instance, or the sweep's improved the
     /// same way where it costs at most 15 % more (`NRR_HEURISTIC_SWEEP_WITHIN`; built only up
     /// to 30,000 customers, `NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS`), then routes removed by
     /// ejection chains towards the bound the total demand sets while each removal makes it
@@ -153,14 +155,40 @@ const NRR_HEURISTIC_FEWER_ROUTES_MAX_CUSTOMERS: usize = 30_000;
 /// (10: 2.33).
 const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
 
-/// Radial weights of `nrr-heuristic`'s savings starts: each is built and improved by the
-/// granular local search, and the cheapest kept (before the sweep's start is weighed against
-/// it). Paessens' term `μ · |d(0, i) − d(0, j)|` favours links that run away from the depot, so
-/// the tours become petals like those of the best known solutions. After the local search,
-/// μ = 1 gave the cheapest start on 9 of the 10 Belgium instances and μ = 2 on Flanders2
-/// (7.34 % above the BKS, classic savings 8.24 %); Flanders2 at 154 s: 1.42 % from the μ = 2
-/// start, 2.19 % from μ = 1, 2.66 % from classic savings (seed 1).
-const NRR_HEURISTIC_SAVINGS_MU: [f64; 3] = [0.0, 1.0, 2.0];
+/// Radial weights of `nrr-heuristic`'s savings starts over long candidate lists
+/// ([`NRR_HEURISTIC_SAVINGS_NEIGHBOURS`]); with [`NRR_HEURISTIC_SAVINGS_SHORT_MU`] over the
+/// problem's 40 neighbours, each start is built and improved by the granular local search, and
+/// the cheapest kept (before the sweep's start is weighed against it). Paessens' term
+/// `μ · |d(0, i) − d(0, j)|` favours links that run away from the depot, so the tours become
+/// petals like those of the best known solutions. After the local search, μ = 1 gave the
+/// cheapest start on 9 of the 10 Belgium instances (2026-12-17, 40 neighbours) and on Molise.
+const NRR_HEURISTIC_SAVINGS_MU: [f64; 2] = [0.0, 1.0];
+
+/// The third radial weight of `nrr-heuristic`'s savings starts, over the problem's 40 nearest
+/// neighbours only: with long lists its bonus links customers near the depot to far ones
+/// (plain savings on Flanders2 7,419,127 with 40 neighbours, 26,190,511 with 1,000; Molise
+/// 151,371,346 with 1,000). Its start was the cheapest on Flanders2 (7.34 % above the BKS after
+/// the local search, classic savings 8.24 %); Flanders2 at 154 s: 1.42 % from the μ = 2
+/// start, 2.19 % from μ = 1, 2.66 % from classic savings (seed 1, 2026-12-17).
+const NRR_HEURISTIC_SAVINGS_SHORT_MU: f64 = 2.0;
+
+/// Candidate neighbours per customer of `nrr-heuristic`'s savings starts of weights
+/// [`NRR_HEURISTIC_SAVINGS_MU`] (the problem's lists hold 40). Where towns hold hundreds of
+/// customers and a route ~25 (FILO2's Italy instances), 40 neighbours leave routes half full
+/// that no listed pair can join. Plain savings (μ = 0) on Molise with 40 / 100 / 250 / 500 /
+/// 1,000 neighbours: 116,455,057 / 114,805,710 / 114,178,022 / 113,584,304 / 112,705,877 /
+/// 112,306,550 (2,091 → 2,017 routes); Valle-D-Aosta 22,611,716 → 21,911,391 (822 → 801
+/// routes); on the 32 X instances with n ≥ 501 (all pairs) −0.0 to −1.9 %; on Belgium
+/// within ±0.2 % except Ghent2 (−0.7 %). One thread, seed 1, at FILO2's short-run time, the
+/// preset's starts with 40 / 1,000 neighbours: Molise 113,257,324 (60 s, 40) against
+/// 111,292,144 (146 s; FILO2 beside it 111,720,953 at the same second) —
+/// `docs/experiments/2026-12-22-wide-savings.md`.
+const NRR_HEURISTIC_SAVINGS_NEIGHBOURS: usize = 1000;
+
+/// Most candidate pairs of `nrr-heuristic`'s long-list savings starts: `n · k` up to 50
+/// million (16 bytes each, sorted once per weight), so instances of up to 50,000 customers get
+/// the full [`NRR_HEURISTIC_SAVINGS_NEIGHBOURS`] and a 1,000,000-customer one 50.
+const NRR_HEURISTIC_SAVINGS_MAX_PAIRS: usize = 50_000_000;
 
 /// Warm-up of `nrr-heuristic`'s sub-solver: sub-problems cut in the first 10 % of the run get
 /// a share of the SISR budget that grows with the progress (1/16 at the start). Where an engine
@@ -241,8 +269,14 @@ impl Preset {
                 InitConfig {
                     construction: Construction::Savings(SavingsParams {
                         mu: RadialWeights::Cheapest(NRR_HEURISTIC_SAVINGS_MU.to_vec()),
+                        neighbours: Some(NRR_HEURISTIC_SAVINGS_NEIGHBOURS),
+                        max_pairs: Some(NRR_HEURISTIC_SAVINGS_MAX_PAIRS),
                         ..SavingsParams::default()
                     }),
+                    extra_starts: vec![Construction::Savings(SavingsParams {
+                        mu: RadialWeights::One(NRR_HEURISTIC_SAVINGS_SHORT_MU),
+                        ..SavingsParams::default()
+                    })],
                     local_search: Some(GranularParams::default()),
                     alternative: Some(AlternativeConfig::new(
                         Construction::Sweep(SweepParams::default()),

@@ -31,6 +31,11 @@ pub use nrr_neural::{NsfParams, PomoParams};
 pub struct InitConfig {
     /// The construction heuristic.
     pub construction: Construction,
+    /// More constructions built beside `construction` (in parallel, each improved by the same
+    /// local search), the cheapest start of all kept (ties to the earlier; `Cheapest`); none
+    /// by default. In TOML an array of tables, `[[init.extra_starts]]`, each with its `kind`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub extra_starts: Vec<Construction>,
     /// A granular local search over the whole instance run on the constructed solution
     /// (`Improved`); none when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -49,6 +54,7 @@ impl Default for InitConfig {
     fn default() -> Self {
         Self {
             construction: Construction::Savings(SavingsParams::default()),
+            extra_starts: Vec::new(),
             local_search: None,
             alternative: None,
             fewer_routes: None,

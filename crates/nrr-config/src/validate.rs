@@ -38,6 +38,9 @@ fn validate_construction(prefix: &str, construction: &Construction) -> Result<()
 
 fn validate_init(init: &InitConfig) -> Result<(), ParamError> {
     validate_construction("init.construction", &init.construction)?;
+    for (k, c) in init.extra_starts.iter().enumerate() {
+        validate_construction(&format!("init.extra_starts[{k}]"), c)?;
+    }
     if let Some(ls) = &init.local_search {
         ls.validate_under("init.local_search")?;
     }

@@ -2,7 +2,8 @@
 
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
-    DEPOT, Halt, InitialSolution, NodeId, Problem, Route, Solution, SolverRng, StrategyError,
+    DEPOT, Halt, InitialSolution, NeighbourLists, NodeId, Problem, Route, Solution, SolverRng,
+    StrategyError,
 };
 use rayon::slice::ParallelSliceMut;
 use serde::{Deserialize, Serialize};
@@ -48,10 +49,17 @@ pub struct Savings {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(default, deny_unknown_fields)]
 pub struct SavingsParams {
-    /// Candidate pairs per customer, with its `k` nearest neighbours, at least 1 (capped at the
-    /// problem's neighbour lists); the whole lists (40 by default) when absent.
+    /// Candidate pairs per customer, with its `k` nearest neighbours, at least 1; the
+    /// problem's whole lists (40 by default) when absent. Where `k` is longer than those,
+    /// lists of `k` are built for the savings alone (a kd-tree query per customer, `n · k` ids
+    /// while it runs).
     #[serde(skip_serializing_if = "Option::is_none")]
     pub neighbours: Option<usize>,
+    /// Most candidate pairs, `n · k`, at least 1 (default: no bound): where `neighbours` would
+    /// give more, `k` is lowered to `max_pairs / n`, but never below the problem's lists. The
+    /// pairs take 16 bytes each and are sorted once per radial weight.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub max_pairs: Option<usize>,
     /// Route-shape weight `λ` of `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j) + …`, >= 0
     /// (default 1; larger values favour merging close customers, giving more circular
     /// routes).
@@ -89,6 +97,7 @@ impl Default for SavingsParams {
     fn default() -> Self {
         Self {
             neighbours: None,
+            max_pairs: None,
             lambda: 1.0,
             mu: RadialWeights::One(0.0),
         }
@@ -99,6 +108,9 @@ impl Params for SavingsParams {
     fn check(&self, c: &mut Check) -> Result<(), ParamError> {
         if let Some(k) = self.neighbours {
             c.at_least("neighbours", k as u64, 1)?;
+        }
+        if let Some(max) = self.max_pairs {
+            c.at_least("max_pairs", max as u64, 1)?;
         }
         c.non_negative("lambda", self.lambda)?;
         let mus = self.mu.values();
@@ -132,6 +144,20 @@ impl Savings {
         self.params.mu.values().into_iter().map(each).collect()
     }
 
+    /// Candidate neighbours per customer on `problem`: [`SavingsParams::neighbours`] (the
+    /// problem's lists where absent), lowered to [`SavingsParams::max_pairs`] over `n` but
+    /// never below the problem's lists, and at most `n - 1`.
+    fn candidates(&self, problem: &Problem) -> usize {
+        let n = problem.instance().num_customers();
+        let listed = problem.neighbours().k();
+        let k = self.params.neighbours.unwrap_or(listed);
+        let k = match self.params.max_pairs {
+            Some(max) if n.saturating_mul(k) > max => (max / n.max(1)).max(listed).min(k),
+            _ => k,
+        };
+        k.min(n.saturating_sub(1))
+    }
+
     /// The routes of the savings solution of `problem` (the cheapest over the radial weights).
     pub fn routes(&self, problem: &Problem) -> Vec<Route> {
         self.routes_until(problem, &Halt::never())
@@ -146,12 +172,20 @@ impl Savings {
         let cost = |routes: &Vec<Route>| -> f64 {
             routes.iter().map(|r| nrr_core::route_cost(inst, r)).sum()
         };
+        let own;
+        let k = self.candidates(problem);
+        let lists = if k > problem.neighbours().k() {
+            own = NeighbourLists::build(inst, k);
+            &own
+        } else {
+            problem.neighbours()
+        };
         let mut best: Option<(f64, Vec<Route>)> = None;
         for mu in self.params.mu.values() {
             if best.is_some() && halt.is_due() {
                 break;
             }
-            let routes = merge_routes(problem, &self.sorted_pairs(problem, mu, halt), halt);
+            let routes = merge_routes(problem, &self.sorted_pairs(problem, lists, mu, halt), halt);
             let c = cost(&routes);
             if best.as_ref().is_none_or(|(b, _)| c < *b) {
                 best = Some((c, routes));
@@ -160,23 +194,39 @@ impl Savings {
         best.map(|(_, routes)| routes).unwrap_or_default()
     }
 
-    /// Candidate pairs `(i, j)` with `i < j` and a saving of at least 0, best first.
-    fn sorted_pairs(&self, problem: &Problem, mu: f64, halt: &Halt) -> Vec<(f64, NodeId, NodeId)> {
+    /// Candidate pairs `(i, j)` with `i < j`, `j` in `lists` of `i` or the reverse, and a
+    /// saving of at least 0, best first.
+    fn sorted_pairs(
+        &self,
+        problem: &Problem,
+        lists: &NeighbourLists,
+        mu: f64,
+        halt: &Halt,
+    ) -> Vec<(f64, NodeId, NodeId)> {
         let inst = problem.instance();
         if inst.num_customers() < 2 {
             // Nothing to pair (and nrr-core's lists for n = 1 have no entry for customer 1).
             return Vec::new();
         }
-        let lists = problem.neighbours();
-        let k = self.params.neighbours.unwrap_or(lists.k()).min(lists.k());
-        let mut pairs: Vec<(f64, NodeId, NodeId)> = Vec::with_capacity(inst.num_customers() * k);
+        let k = self.candidates(problem).min(lists.k());
+        // The distance to the `k`-th neighbour: a customer closer than that is on the list.
+        let radius: Vec<f64> = std::iter::once(0.0)
+            .chain(inst.customers().map(|j| inst.dist(j, lists.of(j)[k - 1])))
+            .collect();
+        let mut pairs: Vec<(f64, NodeId, NodeId)> =
+            Vec::with_capacity(inst.num_customers() * k / 2 + 1);
         for i in inst.customers() {
             if (i as usize).is_multiple_of(HALT_CHECK_CUSTOMERS) && halt.is_due() {
-                break;
+                return Vec::new(); // the merge would stop at once
             }
             let di = inst.dist(DEPOT, i);
             for &j in &lists.of(i)[..k] {
                 if j == i || j == DEPOT {
+                    continue;
+                }
+                // A pair on both lists is gathered once, from its smaller customer (ties
+                // with the radius are gathered twice and deduplicated below).
+                if j < i && inst.dist(j, i) < radius[j as usize] {
                     continue;
                 }
                 let (a, b) = if i < j { (i, j) } else { (j, i) };
@@ -192,9 +242,16 @@ impl Savings {
         let order = |x: &(f64, NodeId, NodeId), y: &(f64, NodeId, NodeId)| {
             y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2))
         };
-        // Equal elements are identical, so the unstable (parallel) sort is deterministic.
-        if pairs.len() > 1 << 16 {
-            pairs.par_sort_unstable_by(order);
+        // Equal elements are identical, so any sort gives the same order. Long lists are
+        // sorted in runs, with a look at `halt` between two, which a stable sort then merges.
+        if pairs.len() > SORT_RUN {
+            for run in pairs.chunks_mut(SORT_RUN) {
+                if halt.is_due() {
+                    return Vec::new();
+                }
+                run.par_sort_unstable_by(order);
+            }
+            pairs.par_sort_by(order);
         } else {
             pairs.sort_unstable_by(order);
         }
@@ -207,6 +264,8 @@ impl Savings {
 pub const HALT_CHECK_CUSTOMERS: usize = 4096;
 /// Candidate pairs merged between two looks at the [`Halt`].
 pub const HALT_CHECK_PAIRS: usize = 1 << 16;
+/// Candidate pairs sorted between two looks at the [`Halt`] (about 0.1 s on one thread).
+const SORT_RUN: usize = 1 << 20;
 
 /// Union-find over customers with the load of each set at its root.
 struct Routes {
