@@ -179,10 +179,12 @@ const NRR_HEURISTIC_SAVINGS_SHORT_MU: f64 = 2.0;
 /// 1,000 neighbours: 116,455,057 / 114,805,710 / 114,178,022 / 113,584,304 / 112,705,877 /
 /// 112,306,550 (2,091 → 2,017 routes); Valle-D-Aosta 22,611,716 → 21,911,391 (822 → 801
 /// routes); on the 32 X instances with n ≥ 501 (all pairs) −0.0 to −1.9 %; on Belgium
-/// within ±0.2 % except Ghent2 (−0.7 %). One thread, seed 1, at FILO2's short-run time, the
-/// preset's starts with 40 / 1,000 neighbours: Molise 113,257,324 (60 s, 40) against
-/// 111,292,144 (146 s; FILO2 beside it 111,720,953 at the same second) —
-/// `docs/experiments/2026-12-22-wide-savings.md`.
+/// within ±0.2 % except Ghent2 (−0.7 %). One thread at FILO2's short-run time, FILO2 started
+/// beside it, mean of seeds 1–3: Molise 113,000,726 with 40 neighbours (2026-12-21; FILO2
+/// 111,704,784 at the same second), 111,291,596 with 1,000 (FILO2 111,659,615); Valle-D-Aosta
+/// 21,799,824 (21,753,690), 21,692,527 (21,744,893). The first solution comes later (one
+/// thread, Molise: 23.5 s instead of 7–18 s) and the construction peaks at ~1.1 GiB there
+/// (`docs/experiments/2026-12-22-wide-savings.md`).
 const NRR_HEURISTIC_SAVINGS_NEIGHBOURS: usize = 1000;
 
 /// Most candidate pairs of `nrr-heuristic`'s long-list savings starts: `n · k` up to 50

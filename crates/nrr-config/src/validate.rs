@@ -193,4 +193,22 @@ mod tests {
         let text = config.to_toml().unwrap();
         assert_eq!(crate::SolverConfig::from_toml(&text).unwrap(), config);
     }
+
+    #[test]
+    fn extra_starts_are_read_checked_and_built() {
+        let config = Preset::NrrHeuristic.config();
+        let text = config.to_toml().unwrap();
+        assert!(text.contains("[[init.extra_starts]]"), "{text}");
+        assert_eq!(crate::SolverConfig::from_toml(&text).unwrap(), config);
+        let bad = text.replacen("mu = 2.0", "mu = -2.0", 1);
+        let e = crate::SolverConfig::from_toml(&bad)
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("init.extra_starts[0].mu"), "{e}");
+        let name = config.initial().unwrap().name().to_string();
+        assert!(
+            name.contains("cheapest(savings+ls,savings+ls,savings+ls)"),
+            "{name}"
+        );
+    }
 }

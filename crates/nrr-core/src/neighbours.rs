@@ -1,6 +1,7 @@
 //! k-nearest-neighbour lists between customers, built with a kd-tree (no `N × N` matrix).
 
 use crate::instance::{Instance, NodeId};
+use crate::stop::Halt;
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
 use rayon::prelude::*;
 use std::num::NonZero;
@@ -34,11 +35,17 @@ impl NeighbourLists {
     /// Builds the lists; `k` is capped at `n - 1` (every other customer), so a one-customer
     /// instance has empty lists.
     pub fn build(inst: &Instance, k: usize) -> Self {
+        Self::build_until(inst, k, &Halt::never()).expect("never halted")
+    }
+
+    /// [`NeighbourLists::build`], or `None` once `halt` is due (looked at before each block
+    /// of 4,096 nodes: long lists of a large instance take seconds).
+    pub fn build_until(inst: &Instance, k: usize, halt: &Halt) -> Option<Self> {
         let n = inst.num_customers();
         let k = k.min(n.saturating_sub(1));
         let mut flat = Vec::with_capacity((n + 1) * k);
         if k == 0 {
-            return Self { k, flat };
+            return Some(Self { k, flat });
         }
         if inst.has_coordinates() {
             let points: Vec<[f64; 2]> = inst.coords()[1..].iter().map(|p| [p.x, p.y]).collect();
@@ -47,9 +54,12 @@ impl NeighbourLists {
             // Blocks of nodes queried in parallel and concatenated in node order: the lists
             // do not depend on the thread count.
             let nodes: Vec<NodeId> = (0..=n as NodeId).collect();
-            let blocks: Vec<Vec<NodeId>> = nodes
+            let blocks: Option<Vec<Vec<NodeId>>> = nodes
                 .par_chunks(QUERY_BLOCK)
                 .map(|block| {
+                    if halt.is_due() {
+                        return None;
+                    }
                     let mut lists = Vec::with_capacity(block.len() * k);
                     let mut found: Vec<(f64, NodeId)> = Vec::with_capacity(k + 1);
                     for &node in block {
@@ -66,15 +76,18 @@ impl NeighbourLists {
                         found.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
                         lists.extend(found.iter().take(k).map(|&(_, c)| c));
                     }
-                    lists
+                    Some(lists)
                 })
                 .collect();
-            for block in blocks {
+            for block in blocks? {
                 flat.extend(block);
             }
         } else {
             let mut found: Vec<(f64, NodeId)> = Vec::with_capacity(n);
             for node in 0..=n as NodeId {
+                if (node as usize).is_multiple_of(QUERY_BLOCK) && halt.is_due() {
+                    return None;
+                }
                 found.clear();
                 found.extend(
                     inst.customers()
@@ -85,7 +98,7 @@ impl NeighbourLists {
                 flat.extend(found.iter().take(k).map(|&(_, c)| c));
             }
         }
-        Self { k, flat }
+        Some(Self { k, flat })
     }
 
     /// Neighbours per node.

@@ -19,9 +19,13 @@ use serde::{Deserialize, Serialize};
 /// the routes differ and their joint load fits the capacity. Customers never merged stay in
 /// single-customer routes.
 ///
-/// Restricting to `k` neighbours keeps the pair list at `n · k` entries, so 30,000 customers
-/// take well under a second instead of the `O(n²)` classic version; each merge is `O(α(n))`
-/// (routes are undirected paths joined at their ends, route identity by union-find).
+/// Restricting to `k` neighbours keeps the pair list at about `n · k / 2` entries (a pair on
+/// both lists is gathered once) instead of the `O(n²)` classic version: with the problem's 40
+/// lists, 50,000 customers take 0.2 s; with 1,000 ([`SavingsParams::neighbours`]) 10 s on one
+/// thread, half in the kd-tree queries, and ~1 GB. Each merge is `O(α(n))` (routes are
+/// undirected paths joined at their ends, route identity by union-find). Few neighbours cost
+/// routes where customers come in towns of hundreds and a route holds ~25: on FILO2's Molise
+/// (50,000 customers) 40 neighbours give 2,091 routes and 1,000 give 2,017, 3.6 % cheaper.
 /// Works on matrix-only instances (the neighbour lists then come from the matrix).
 ///
 /// The result is deterministic: `initial` ignores the random number generator.
@@ -175,7 +179,15 @@ impl Savings {
         let own;
         let k = self.candidates(problem);
         let lists = if k > problem.neighbours().k() {
-            own = NeighbourLists::build(inst, k);
+            match NeighbourLists::build_until(inst, k, halt) {
+                Some(lists) => own = lists,
+                // Halted: every customer alone, as the merge would leave them now.
+                None => {
+                    return (1..=inst.num_customers() as NodeId)
+                        .map(|c| vec![c])
+                        .collect();
+                }
+            }
             &own
         } else {
             problem.neighbours()
@@ -429,6 +441,79 @@ mod tests {
                 .unwrap()
             ),
             vec![vec![1, 2], vec![3, 4]]
+        );
+    }
+
+    /// `n` customers on a jittered grid in towns of 25 (rounded distances, many ties),
+    /// demands 1–3, capacity 20.
+    fn towns(n: usize) -> Instance {
+        let coords = std::iter::once(Point2::new(0.0, 0.0))
+            .chain((0..n).map(|i| {
+                let (town, k) = (i / 25, (i % 25) as f64);
+                let (tx, ty) = ((town % 4) as f64 * 300.0, (town / 4) as f64 * 300.0 + 100.0);
+                Point2::new(tx + (k * 7.0) % 20.0, ty + (k * 3.0) % 11.0)
+            }))
+            .collect();
+        let demands = std::iter::once(0)
+            .chain((0..n).map(|i| 1 + (i % 3) as u32))
+            .collect();
+        Instance::new("towns", coords, demands, 20, Metric::RoundedEuclidean).unwrap()
+    }
+
+    #[test]
+    fn pairs_are_those_of_the_lists_gathered_once() {
+        let problem = Problem::new(towns(300));
+        let savings = Savings::default();
+        let lists = problem.neighbours();
+        let inst = problem.instance();
+        for mu in [0.0, 1.0] {
+            let mut naive: Vec<(f64, NodeId, NodeId)> = Vec::new();
+            for i in inst.customers() {
+                for &j in lists.of(i) {
+                    let (a, b) = (i.min(j), i.max(j));
+                    let (da, db) = (inst.dist(DEPOT, a), inst.dist(DEPOT, b));
+                    let s = da + db - inst.dist(a, b) + mu * (da - db).abs();
+                    if s >= 0.0 {
+                        naive.push((s, a, b));
+                    }
+                }
+            }
+            naive.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
+            naive.dedup();
+            let pairs = savings.sorted_pairs(&problem, lists, mu, &Halt::never());
+            assert_eq!(pairs, naive, "mu {mu}");
+        }
+    }
+
+    #[test]
+    fn longer_lists_are_built_for_the_savings_and_bounded_by_max_pairs() {
+        let inst = towns(300);
+        let short = Problem::new(inst.clone());
+        let full = Problem::with_neighbours(inst.clone(), 299);
+        let twenty = Problem::with_neighbours(inst, 20);
+        let with = |neighbours, max_pairs| {
+            Savings::new(SavingsParams {
+                neighbours,
+                max_pairs,
+                ..SavingsParams::default()
+            })
+            .unwrap()
+        };
+        let all = with(Some(1000), None).routes(&short);
+        assert_eq!(all, Savings::default().routes(&full));
+        assert_ne!(
+            all,
+            Savings::default().routes(&short),
+            "the 40 lists differ"
+        );
+        // 300 customers times 20 neighbours: the lists shrink to 20, but not below 40.
+        assert_eq!(
+            with(Some(1000), Some(6000)).routes(&twenty),
+            Savings::default().routes(&twenty)
+        );
+        assert_eq!(
+            with(Some(1000), Some(6000)).routes(&short),
+            Savings::default().routes(&short)
         );
     }
 
