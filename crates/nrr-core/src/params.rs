@@ -100,6 +100,16 @@ impl Check {
         Ok(())
     }
 
+    /// `value`, where set, must be at least `min` (an optional count: unset means no bound).
+    pub fn at_least_if_set(
+        &self,
+        name: &str,
+        value: Option<usize>,
+        min: u64,
+    ) -> Result<(), ParamError> {
+        value.map_or(Ok(()), |v| self.at_least(name, v as u64, min))
+    }
+
     /// `value` must be a finite number in `[min, max]` (`f64::MAX`: no upper bound).
     pub fn range(&self, name: &str, value: f64, min: f64, max: f64) -> Result<(), ParamError> {
         if !(value.is_finite() && value >= min && value <= max) {

@@ -66,10 +66,7 @@ pub struct AlternativeParams {
 impl Params for AlternativeParams {
     fn check(&self, c: &mut Check) -> Result<(), ParamError> {
         c.non_negative("within", self.within)?;
-        match self.max_customers {
-            Some(n) => c.at_least("max_customers", n as u64, 1),
-            None => Ok(()),
-        }
+        c.at_least_if_set("max_customers", self.max_customers, 1)
     }
 }
 

@@ -99,10 +99,7 @@ impl Params for FewerRoutesParams {
         c.non_negative("steps_per_customer", self.steps_per_customer)?;
         c.non_negative("max_increase", self.max_increase)?;
         c.non_negative("min_route_customers", self.min_route_customers)?;
-        match self.max_customers {
-            Some(n) => c.at_least("max_customers", n as u64, 1),
-            None => Ok(()),
-        }
+        c.at_least_if_set("max_customers", self.max_customers, 1)
     }
 }
 

@@ -110,12 +110,8 @@ impl Default for SavingsParams {
 
 impl Params for SavingsParams {
     fn check(&self, c: &mut Check) -> Result<(), ParamError> {
-        if let Some(k) = self.neighbours {
-            c.at_least("neighbours", k as u64, 1)?;
-        }
-        if let Some(max) = self.max_pairs {
-            c.at_least("max_pairs", max as u64, 1)?;
-        }
+        c.at_least_if_set("neighbours", self.neighbours, 1)?;
+        c.at_least_if_set("max_pairs", self.max_pairs, 1)?;
         c.non_negative("lambda", self.lambda)?;
         let mus = self.mu.values();
         if mus.is_empty() {
@@ -182,11 +178,7 @@ impl Savings {
             match NeighbourLists::build_until(inst, k, halt) {
                 Some(lists) => own = lists,
                 // Halted: every customer alone, as the merge would leave them now.
-                None => {
-                    return (1..=inst.num_customers() as NodeId)
-                        .map(|c| vec![c])
-                        .collect();
-                }
+                None => return merge_routes(problem, &[], halt),
             }
             &own
         } else {
@@ -197,7 +189,11 @@ impl Savings {
             if best.is_some() && halt.is_due() {
                 break;
             }
-            let routes = merge_routes(problem, &self.sorted_pairs(problem, lists, mu, halt), halt);
+            let routes = merge_routes(
+                problem,
+                &self.sorted_pairs(problem, lists, k, mu, halt),
+                halt,
+            );
             let c = cost(&routes);
             if best.as_ref().is_none_or(|(b, _)| c < *b) {
                 best = Some((c, routes));
@@ -206,12 +202,13 @@ impl Savings {
         best.map(|(_, routes)| routes).unwrap_or_default()
     }
 
-    /// Candidate pairs `(i, j)` with `i < j`, `j` in `lists` of `i` or the reverse, and a
-    /// saving of at least 0, best first.
+    /// Candidate pairs `(i, j)` with `i < j`, `j` among the first `k` of `i` in `lists` or the
+    /// reverse, and a saving of at least 0, best first.
     fn sorted_pairs(
         &self,
         problem: &Problem,
         lists: &NeighbourLists,
+        k: usize,
         mu: f64,
         halt: &Halt,
     ) -> Vec<(f64, NodeId, NodeId)> {
@@ -220,7 +217,7 @@ impl Savings {
             // Nothing to pair (and nrr-core's lists for n = 1 have no entry for customer 1).
             return Vec::new();
         }
-        let k = self.candidates(problem).min(lists.k());
+        let k = k.min(lists.k());
         // The distance to the `k`-th neighbour: a customer closer than that is on the list.
         let radius: Vec<f64> = std::iter::once(0.0)
             .chain(inst.customers().map(|j| inst.dist(j, lists.of(j)[k - 1])))
@@ -480,7 +477,8 @@ mod tests {
             }
             naive.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
             naive.dedup();
-            let pairs = savings.sorted_pairs(&problem, lists, mu, &Halt::never());
+            let k = savings.candidates(&problem);
+            let pairs = savings.sorted_pairs(&problem, lists, k, mu, &Halt::never());
             assert_eq!(pairs, naive, "mu {mu}");
         }
     }
