@@ -130,15 +130,17 @@ fn build_init(init: &InitConfig) -> Result<Box<dyn InitialSolution + 'static>, C
             None => construction(c)?,
         })
     };
-    // Savings with several radial weights is one start per weight.
+    // Savings with several radial weights is one start per weight, each improved; their
+    // candidate pairs are gathered once.
     let starts =
         |c: &Construction| -> Result<Vec<Box<dyn InitialSolution + 'static>>, ConfigError> {
-            match c {
-                Construction::Savings(p) if p.mu.values().len() > 1 => h::Savings::new(p.clone())?
-                    .split_weights()
-                    .into_iter()
-                    .map(|s| one(&Construction::Savings(s.params().clone())))
-                    .collect(),
+            match (c, &init.local_search) {
+                (Construction::Savings(p), Some(ls)) if p.mu.values().len() > 1 => {
+                    Ok(vec![Box::new(h::SavingsStarts::new(
+                        h::Savings::new(p.clone())?,
+                        search(ls)?,
+                    ))])
+                }
                 _ => Ok(vec![one(c)?]),
             }
         };

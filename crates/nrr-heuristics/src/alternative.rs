@@ -184,7 +184,7 @@ impl InitialSolution for Cheapest {
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
         let origin = rng.clone();
-        let mut built: Vec<(Result<Solution, StrategyError>, SolverRng)> = self
+        let built: Vec<(Result<Solution, StrategyError>, SolverRng)> = self
             .starts
             .par_iter_mut()
             .map(|start| {
@@ -192,19 +192,30 @@ impl InitialSolution for Cheapest {
                 (start.initial(problem, halt, &mut own), own)
             })
             .collect();
-        let inst = problem.instance();
-        let cheapest = built
-            .iter()
-            .enumerate()
-            .filter_map(|(k, (r, _))| match r {
-                Ok(s) if s.validate(inst).is_ok() => Some((k, s.cost(inst))),
-                _ => None,
-            })
-            .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
-            .map_or(0, |(k, _)| k);
-        *rng = built[0].1.clone();
-        built.swap_remove(cheapest).0
+        cheapest_of(problem, built, rng)
     }
+}
+
+/// The cheapest feasible of `built` (the first on ties; the first of all where none is
+/// feasible), each start with the rng it ended with: `rng` goes on as the first start's did,
+/// so adding a start never changes the run where it loses.
+pub(crate) fn cheapest_of(
+    problem: &Problem,
+    mut built: Vec<(Result<Solution, StrategyError>, SolverRng)>,
+    rng: &mut SolverRng,
+) -> Result<Solution, StrategyError> {
+    let inst = problem.instance();
+    let cheapest = built
+        .iter()
+        .enumerate()
+        .filter_map(|(k, (r, _))| match r {
+            Ok(s) if s.validate(inst).is_ok() => Some((k, s.cost(inst))),
+            _ => None,
+        })
+        .min_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)))
+        .map_or(0, |(k, _)| k);
+    *rng = built[0].1.clone();
+    built.swap_remove(cheapest).0
 }
 
 #[cfg(test)]

@@ -21,7 +21,7 @@ pub mod savings;
 pub mod scoring;
 pub mod subgraphs;
 pub mod sweep;
-pub use savings::{RadialWeights, Savings, SavingsParams};
+pub use savings::{RadialWeights, Savings, SavingsParams, SavingsStarts};
 pub use scoring::{PotentialParams, PotentialScorer, RandomScorer, SgSignals};
 pub use subgraphs::{
     AddNn, AddNnParams, AddNnRule, SweepSgParams, SweepSubGraphs, TourKnn, TourKnnParams,

@@ -1,12 +1,17 @@
 //! Clarke-Wright parallel savings, restricted to nearest-neighbour pairs.
 
+mod pairs;
+mod starts;
+
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
-    DEPOT, Halt, InitialSolution, NeighbourLists, NodeId, Problem, Route, Solution, SolverRng,
+    Halt, InitialSolution, Instance, NeighbourLists, Problem, Route, Solution, SolverRng,
     StrategyError,
 };
-use rayon::slice::ParallelSliceMut;
+use pairs::{Candidates, Routes};
+use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
+pub use starts::SavingsStarts;
 
 /// Clarke-Wright parallel savings initial solution (Clarke & Wright 1964), the paper's
 /// initialisation.
@@ -172,28 +177,15 @@ impl Savings {
         let cost = |routes: &Vec<Route>| -> f64 {
             routes.iter().map(|r| nrr_core::route_cost(inst, r)).sum()
         };
-        let own;
-        let k = self.candidates(problem);
-        let lists = if k > problem.neighbours().k() {
-            match NeighbourLists::build_until(inst, k, halt) {
-                Some(lists) => own = lists,
-                // Halted: every customer alone, as the merge would leave them now.
-                None => return merge_routes(problem, &[], halt),
-            }
-            &own
-        } else {
-            problem.neighbours()
+        let Some(candidates) = self.candidate_pairs(problem, halt) else {
+            return Routes::singletons(inst).into_routes();
         };
         let mut best: Option<(f64, Vec<Route>)> = None;
         for mu in self.params.mu.values() {
             if best.is_some() && halt.is_due() {
                 break;
             }
-            let routes = merge_routes(
-                problem,
-                &self.sorted_pairs(problem, lists, k, mu, halt),
-                halt,
-            );
+            let routes = self.merge_with(inst, &candidates, mu, halt);
             let c = cost(&routes);
             if best.as_ref().is_none_or(|(b, _)| c < *b) {
                 best = Some((c, routes));
@@ -202,70 +194,49 @@ impl Savings {
         best.map(|(_, routes)| routes).unwrap_or_default()
     }
 
-    /// Candidate pairs `(i, j)` with `i < j`, `j` among the first `k` of `i` in `lists` or the
-    /// reverse, and a saving of at least 0, best first.
-    fn sorted_pairs(
+    /// The routes of each radial weight, in order, built side by side in the rayon pool from
+    /// candidate pairs gathered once: what [`SavingsStarts`] improves. Where `halt` falls due,
+    /// the routes merged by then (every customer alone where it came before the merge).
+    pub fn routes_per_weight(&self, problem: &Problem, halt: &Halt) -> Vec<Vec<Route>> {
+        let inst = problem.instance();
+        let mus = self.params.mu.values();
+        match self.candidate_pairs(problem, halt) {
+            Some(candidates) => mus
+                .into_par_iter()
+                .map(|mu| self.merge_with(inst, &candidates, mu, halt))
+                .collect(),
+            None => mus
+                .iter()
+                .map(|_| Routes::singletons(inst).into_routes())
+                .collect(),
+        }
+    }
+
+    /// The candidate pairs on `problem`'s lists, or on lists of [`Self::candidates`] built
+    /// for them where the problem's are shorter; `None` once `halt` is due.
+    fn candidate_pairs(&self, problem: &Problem, halt: &Halt) -> Option<Candidates> {
+        let inst = problem.instance();
+        let k = self.candidates(problem);
+        if k > problem.neighbours().k() {
+            let lists = NeighbourLists::build_until(inst, k, halt)?;
+            Candidates::gather(inst, &lists, k, halt)
+        } else {
+            Candidates::gather(inst, problem.neighbours(), k, halt)
+        }
+    }
+
+    /// The savings routes with radial weight `mu` over `candidates`.
+    fn merge_with(
         &self,
-        problem: &Problem,
-        lists: &NeighbourLists,
-        k: usize,
+        inst: &Instance,
+        candidates: &Candidates,
         mu: f64,
         halt: &Halt,
-    ) -> Vec<(f64, NodeId, NodeId)> {
-        let inst = problem.instance();
-        if inst.num_customers() < 2 {
-            // Nothing to pair (and nrr-core's lists for n = 1 have no entry for customer 1).
-            return Vec::new();
+    ) -> Vec<Route> {
+        match candidates.runs(inst, self.params.lambda, mu, halt) {
+            Some(runs) => pairs::merge(inst, runs, halt),
+            None => Routes::singletons(inst).into_routes(),
         }
-        let k = k.min(lists.k());
-        // The distance to the `k`-th neighbour: a customer closer than that is on the list.
-        let radius: Vec<f64> = std::iter::once(0.0)
-            .chain(inst.customers().map(|j| inst.dist(j, lists.of(j)[k - 1])))
-            .collect();
-        let mut pairs: Vec<(f64, NodeId, NodeId)> =
-            Vec::with_capacity(inst.num_customers() * k / 2 + 1);
-        for i in inst.customers() {
-            if (i as usize).is_multiple_of(HALT_CHECK_CUSTOMERS) && halt.is_due() {
-                return Vec::new(); // the merge would stop at once
-            }
-            let di = inst.dist(DEPOT, i);
-            for &j in &lists.of(i)[..k] {
-                if j == i || j == DEPOT {
-                    continue;
-                }
-                // A pair on both lists is gathered once, from its smaller customer (ties
-                // with the radius are gathered twice and deduplicated below).
-                if j < i && inst.dist(j, i) < radius[j as usize] {
-                    continue;
-                }
-                let (a, b) = if i < j { (i, j) } else { (j, i) };
-                let dj = inst.dist(DEPOT, j);
-                let s = di + dj - self.params.lambda * inst.dist(i, j) + mu * (di - dj).abs();
-                // A merge at zero saving costs nothing and saves a route (customers on the
-                // depot, e.g. zero-demand ones, have s = 0 with every neighbour).
-                if s >= 0.0 {
-                    pairs.push((s, a, b));
-                }
-            }
-        }
-        let order = |x: &(f64, NodeId, NodeId), y: &(f64, NodeId, NodeId)| {
-            y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2))
-        };
-        // Equal elements are identical, so any sort gives the same order. Long lists are
-        // sorted in runs, with a look at `halt` between two, which a stable sort then merges.
-        if pairs.len() > SORT_RUN {
-            for run in pairs.chunks_mut(SORT_RUN) {
-                if halt.is_due() {
-                    return Vec::new();
-                }
-                run.par_sort_unstable_by(order);
-            }
-            pairs.par_sort_by(order);
-        } else {
-            pairs.sort_unstable_by(order);
-        }
-        pairs.dedup_by(|x, y| x.1 == y.1 && x.2 == y.2);
-        pairs
     }
 }
 
@@ -273,97 +244,6 @@ impl Savings {
 pub const HALT_CHECK_CUSTOMERS: usize = 4096;
 /// Candidate pairs merged between two looks at the [`Halt`].
 pub const HALT_CHECK_PAIRS: usize = 1 << 16;
-/// Candidate pairs sorted between two looks at the [`Halt`] (about 0.1 s on one thread).
-const SORT_RUN: usize = 1 << 20;
-
-/// Union-find over customers with the load of each set at its root.
-struct Routes {
-    parent: Vec<NodeId>,
-    load: Vec<u64>,
-    /// The two path neighbours of each customer (`DEPOT` = free end slot).
-    adj: Vec<[NodeId; 2]>,
-}
-
-impl Routes {
-    fn find(&mut self, mut x: NodeId) -> NodeId {
-        while self.parent[x as usize] != x {
-            let grand = self.parent[self.parent[x as usize] as usize];
-            self.parent[x as usize] = grand;
-            x = grand;
-        }
-        x
-    }
-
-    fn is_end(&self, c: NodeId) -> bool {
-        self.adj[c as usize][1] == DEPOT
-    }
-
-    fn link(&mut self, a: NodeId, b: NodeId) {
-        for (x, y) in [(a, b), (b, a)] {
-            let slots = &mut self.adj[x as usize];
-            if slots[0] == DEPOT {
-                slots[0] = y;
-            } else {
-                slots[1] = y;
-            }
-        }
-    }
-}
-
-/// Runs the parallel merge over the sorted pairs and extracts the routes.
-fn merge_routes(problem: &Problem, pairs: &[(f64, NodeId, NodeId)], halt: &Halt) -> Vec<Route> {
-    let inst = problem.instance();
-    let n = inst.num_customers();
-    let capacity = inst.capacity() as u64;
-    let mut routes = Routes {
-        parent: (0..=n as NodeId).collect(),
-        load: inst.demands().iter().map(|&d| d as u64).collect(),
-        adj: vec![[DEPOT; 2]; n + 1],
-    };
-    for (p, &(_, i, j)) in pairs.iter().enumerate() {
-        if p.is_multiple_of(HALT_CHECK_PAIRS) && halt.is_due() {
-            break;
-        }
-        if !routes.is_end(i) || !routes.is_end(j) {
-            continue;
-        }
-        let (ri, rj) = (routes.find(i), routes.find(j));
-        if ri == rj || routes.load[ri as usize] + routes.load[rj as usize] > capacity {
-            continue;
-        }
-        routes.link(i, j);
-        let total = routes.load[ri as usize] + routes.load[rj as usize];
-        routes.parent[rj as usize] = ri;
-        routes.load[ri as usize] = total;
-    }
-    extract_paths(&routes.adj, n)
-}
-
-/// Walks every path of the customer adjacency (each a route) from one of its ends.
-fn extract_paths(adj: &[[NodeId; 2]], n: usize) -> Vec<Route> {
-    let mut seen = vec![false; n + 1];
-    let mut out = Vec::new();
-    for start in 1..=n as NodeId {
-        if seen[start as usize] || adj[start as usize][1] != DEPOT {
-            continue; // visited, or an interior node
-        }
-        let mut route = Vec::new();
-        let (mut prev, mut cur) = (DEPOT, start);
-        loop {
-            seen[cur as usize] = true;
-            route.push(cur);
-            let [a, b] = adj[cur as usize];
-            let next = if a != prev { a } else { b };
-            if next == DEPOT || seen[next as usize] {
-                break;
-            }
-            prev = cur;
-            cur = next;
-        }
-        out.push(route);
-    }
-    out
-}
 
 impl InitialSolution for Savings {
     fn name(&self) -> &str {
@@ -382,9 +262,11 @@ impl InitialSolution for Savings {
 
 #[cfg(test)]
 mod tests {
+    use super::pairs::Pair;
+    use super::pairs::tests::{merge_sorted, sorted};
     use super::*;
     use nalgebra::Point2;
-    use nrr_core::{ExplicitMatrix, Instance, Metric};
+    use nrr_core::{DEPOT, ExplicitMatrix, Metric, NodeId};
 
     #[test]
     fn two_customers_on_a_line_are_merged() {
@@ -458,29 +340,81 @@ mod tests {
     }
 
     #[test]
-    fn pairs_are_those_of_the_lists_gathered_once() {
-        let problem = Problem::new(towns(300));
-        let savings = Savings::default();
-        let lists = problem.neighbours();
-        let inst = problem.instance();
-        for mu in [0.0, 1.0] {
-            let mut naive: Vec<(f64, NodeId, NodeId)> = Vec::new();
-            for i in inst.customers() {
-                for &j in lists.of(i) {
-                    let (a, b) = (i.min(j), i.max(j));
-                    let (da, db) = (inst.dist(DEPOT, a), inst.dist(DEPOT, b));
-                    let s = da + db - inst.dist(a, b) + mu * (da - db).abs();
-                    if s >= 0.0 {
-                        naive.push((s, a, b));
+    fn pairs_are_those_of_the_lists_gathered_once_and_merged_in_order() {
+        for capacity in [6, 20, 60] {
+            let mut inst = towns(300);
+            inst = Instance::new(
+                "towns",
+                inst.coords().to_vec(),
+                inst.demands().to_vec(),
+                capacity,
+                Metric::RoundedEuclidean,
+            )
+            .unwrap();
+            let problem = Problem::new(inst);
+            let savings = Savings::default();
+            let lists = problem.neighbours();
+            let inst = problem.instance();
+            let k = savings.candidates(&problem);
+            let candidates = Candidates::gather(inst, lists, k, &Halt::never()).unwrap();
+            for mu in [0.0, 1.0] {
+                let mut naive: Vec<Pair> = Vec::new();
+                for i in inst.customers() {
+                    for &j in lists.of(i) {
+                        let (a, b) = (i.min(j), i.max(j));
+                        let (da, db) = (inst.dist(DEPOT, a), inst.dist(DEPOT, b));
+                        let s = da + db - inst.dist(a, b) + mu * (da - db).abs();
+                        if s >= 0.0 {
+                            naive.push(Pair { s, a, b });
+                        }
                     }
                 }
+                naive.sort_by(|x, y| y.cmp(x));
+                naive.dedup();
+                let runs = || candidates.runs(inst, 1.0, mu, &Halt::never()).unwrap();
+                assert_eq!(sorted(runs()), naive, "mu {mu}");
+                assert!(candidates.len() < inst.num_customers() * k, "gathered once");
+                // The merge over the customers' heaps takes the pairs in the sorted order.
+                let merged = pairs::merge(inst, runs(), &Halt::never());
+                assert_eq!(
+                    merged,
+                    merge_sorted(inst, &naive),
+                    "mu {mu} capacity {capacity}"
+                );
             }
-            naive.sort_by(|x, y| y.0.total_cmp(&x.0).then(x.1.cmp(&y.1)).then(x.2.cmp(&y.2)));
-            naive.dedup();
-            let k = savings.candidates(&problem);
-            let pairs = savings.sorted_pairs(&problem, lists, k, mu, &Halt::never());
-            assert_eq!(pairs, naive, "mu {mu}");
         }
+    }
+
+    #[test]
+    fn several_weights_share_their_pairs_and_give_each_its_routes() {
+        let problem = Problem::new(towns(300));
+        let one = |mu| {
+            Savings::new(SavingsParams {
+                mu: RadialWeights::One(mu),
+                neighbours: Some(80),
+                ..SavingsParams::default()
+            })
+            .unwrap()
+            .routes(&problem)
+        };
+        let all = Savings::new(SavingsParams {
+            mu: RadialWeights::Cheapest(vec![0.0, 1.0, 2.0]),
+            neighbours: Some(80),
+            ..SavingsParams::default()
+        })
+        .unwrap();
+        assert_eq!(
+            all.routes_per_weight(&problem, &Halt::never()),
+            vec![one(0.0), one(1.0), one(2.0)]
+        );
+        // Halted before anything: every customer alone, once per weight.
+        let due = Halt::new(
+            &nrr_core::Stop::Time(std::time::Duration::ZERO),
+            std::time::Instant::now(),
+        );
+        let halted = all.routes_per_weight(&problem, &due);
+        assert_eq!(halted.len(), 3);
+        assert!(halted.iter().all(|r| r.len() == 300));
     }
 
     #[test]
