@@ -19,8 +19,8 @@ pub enum Preset {
     /// best-insertion recreate (farthest customer first: in random order it never improved a
     /// savings solution on X-n101/502/1001 in 10 s), simulated annealing.
     Rr,
-    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheapest of
-    /// three savings starts, radial weights 0 and 1 over 1,000 candidate neighbours
+    /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheaper of
+    /// two savings starts, radial weight 1 over 1,000 candidate neighbours
     /// (`NRR_HEURISTIC_SAVINGS_MU`, `NRR_HEURISTIC_SAVINGS_NEIGHBOURS`) and 2 over the problem's
     /// 40 (`NRR_HEURISTIC_SAVINGS_SHORT_MU`), each improved by a granular local search over
     /// the whole instance, or the sweep's improved the
@@ -155,14 +155,17 @@ const NRR_HEURISTIC_FEWER_ROUTES_MAX_CUSTOMERS: usize = 30_000;
 /// (10: 2.33).
 const NRR_HEURISTIC_STRING_SHARE: f64 = 0.25;
 
-/// Radial weights of `nrr-heuristic`'s savings starts over long candidate lists
+/// Radial weight of `nrr-heuristic`'s savings start over long candidate lists
 /// ([`NRR_HEURISTIC_SAVINGS_NEIGHBOURS`]); with [`NRR_HEURISTIC_SAVINGS_SHORT_MU`] over the
 /// problem's 40 neighbours, each start is built and improved by the granular local search, and
-/// the cheapest kept (before the sweep's start is weighed against it). Paessens' term
+/// the cheaper kept (before the sweep's start is weighed against it). Paessens' term
 /// `μ · |d(0, i) − d(0, j)|` favours links that run away from the depot, so the tours become
-/// petals like those of the best known solutions. After the local search, μ = 1 gave the
-/// cheapest start on 9 of the 10 Belgium instances (2026-12-17, 40 neighbours) and on Molise.
-const NRR_HEURISTIC_SAVINGS_MU: [f64; 2] = [0.0, 1.0];
+/// petals like those of the best known solutions. After the local search, μ = 1 over 1,000
+/// neighbours gave the cheapest start on all 10 Belgium instances but Brussels2 and Flanders2
+/// (μ = 2 there), on Molise, Valle-D-Aosta and a generated 100k; classic savings (μ = 0, the
+/// preset's third start until 2026-12-23) was cheapest on none of them and on a uniform 20k
+/// only, by 0.012 % (`docs/experiments/2026-12-23-savings-heaps.md`).
+const NRR_HEURISTIC_SAVINGS_MU: f64 = 1.0;
 
 /// The third radial weight of `nrr-heuristic`'s savings starts, over the problem's 40 nearest
 /// neighbours only: with long lists its bonus links customers near the depot to far ones
@@ -172,7 +175,7 @@ const NRR_HEURISTIC_SAVINGS_MU: [f64; 2] = [0.0, 1.0];
 /// start, 2.19 % from μ = 1, 2.66 % from classic savings (seed 1, 2026-12-17).
 const NRR_HEURISTIC_SAVINGS_SHORT_MU: f64 = 2.0;
 
-/// Candidate neighbours per customer of `nrr-heuristic`'s savings starts of weights
+/// Candidate neighbours per customer of `nrr-heuristic`'s savings start of weight
 /// [`NRR_HEURISTIC_SAVINGS_MU`] (the problem's lists hold 40). Where towns hold hundreds of
 /// customers and a route ~25 (FILO2's Italy instances), 40 neighbours leave routes half full
 /// that no listed pair can join. Plain savings (μ = 0) on Molise with 40 / 100 / 250 / 500 /
@@ -183,12 +186,13 @@ const NRR_HEURISTIC_SAVINGS_SHORT_MU: f64 = 2.0;
 /// beside it, mean of seeds 1–3: Molise 113,000,726 with 40 neighbours (2026-12-21; FILO2
 /// 111,704,784 at the same second), 111,291,596 with 1,000 (FILO2 111,659,615); Valle-D-Aosta
 /// 21,799,824 (21,753,690), 21,692,527 (21,744,893). The first solution comes later (one
-/// thread, Molise: 23.5 s instead of 7–18 s) and the construction peaks at ~1.1 GiB there
-/// (`docs/experiments/2026-12-22-wide-savings.md`).
+/// thread, Molise: 23.5 s instead of 7–18 s, 8.3 s since the pairs are merged from
+/// per-customer heaps and μ = 0 is gone) and the construction peaks at ~0.6 GiB there
+/// (`docs/experiments/2026-12-22-wide-savings.md`, `2026-12-23-savings-heaps.md`).
 const NRR_HEURISTIC_SAVINGS_NEIGHBOURS: usize = 1000;
 
-/// Most candidate pairs of `nrr-heuristic`'s long-list savings starts: `n · k` up to 50
-/// million (16 bytes each, sorted once per weight), so instances of up to 50,000 customers get
+/// Most candidate pairs of `nrr-heuristic`'s long-list savings start: `n · k` up to 50
+/// million (about half of them kept, each a 4-byte id and, while its weight merges, 16 bytes), so instances of up to 50,000 customers get
 /// the full [`NRR_HEURISTIC_SAVINGS_NEIGHBOURS`] and a 1,000,000-customer one 50.
 const NRR_HEURISTIC_SAVINGS_MAX_PAIRS: usize = 50_000_000;
 
@@ -270,7 +274,7 @@ impl Preset {
             Preset::NrrHeuristic => SolverConfig::with_search(
                 InitConfig {
                     construction: Construction::Savings(SavingsParams {
-                        mu: RadialWeights::Cheapest(NRR_HEURISTIC_SAVINGS_MU.to_vec()),
+                        mu: RadialWeights::One(NRR_HEURISTIC_SAVINGS_MU),
                         neighbours: Some(NRR_HEURISTIC_SAVINGS_NEIGHBOURS),
                         max_pairs: Some(NRR_HEURISTIC_SAVINGS_MAX_PAIRS),
                         ..SavingsParams::default()

@@ -207,7 +207,7 @@ mod tests {
         assert!(e.contains("init.extra_starts[0].mu"), "{e}");
         let name = config.initial().unwrap().name().to_string();
         assert!(
-            name.contains("cheapest(savings(mu 0,1)+ls,savings+ls)"),
+            name.contains("cheapest(savings+ls,savings+ls)"),
             "{name}"
         );
     }
