@@ -206,9 +206,6 @@ mod tests {
             .to_string();
         assert!(e.contains("init.extra_starts[0].mu"), "{e}");
         let name = config.initial().unwrap().name().to_string();
-        assert!(
-            name.contains("cheapest(savings+ls,savings+ls)"),
-            "{name}"
-        );
+        assert!(name.contains("cheapest(savings+ls,savings+ls)"), "{name}");
     }
 }

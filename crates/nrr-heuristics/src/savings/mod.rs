@@ -26,8 +26,10 @@ pub use starts::SavingsStarts;
 ///
 /// Restricting to `k` neighbours keeps the pair list at about `n · k / 2` entries (a pair on
 /// both lists is gathered once) instead of the `O(n²)` classic version: with the problem's 40
-/// lists, 50,000 customers take 0.2 s; with 1,000 ([`SavingsParams::neighbours`]) 10 s on one
-/// thread, half in the kd-tree queries, and ~1 GB. Each merge is `O(α(n))` (routes are
+/// lists, 50,000 customers take 0.2 s; with 1,000 ([`SavingsParams::neighbours`]) 10.7 s on
+/// one thread, a third in the kd-tree queries, and 0.75 GB (the merge takes each customer's
+/// pairs from a heap of its own, see `savings/pairs.rs`; several radial weights share the
+/// pairs). Each merge is `O(α(n))` (routes are
 /// undirected paths joined at their ends, route identity by union-find). Few neighbours cost
 /// routes where customers come in towns of hundreds and a route holds ~25: on FILO2's Molise
 /// (50,000 customers) 40 neighbours give 2,091 routes and 1,000 give 2,017, 3.6 % cheaper.

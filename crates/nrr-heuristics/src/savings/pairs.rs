@@ -1,14 +1,14 @@
 //! The candidate pairs of [`Savings`](super::Savings) and the merge that takes them in
 //! decreasing order of saving.
 //!
-//! The classic savings sorts all its pairs once. With long lists that is most of the work (on
-//! Molise, 50,000 customers and 1,000 neighbours, 25 million pairs: ~3 s of sorting on one
-//! thread per radial weight), yet most pairs are never looked at in earnest: a customer that
-//! has two route neighbours is interior for good, and every later pair of it is refused. So
-//! the pairs are kept per customer, each customer's in a max-heap (built in linear time), and
-//! a heap of the customers' best pairs hands out the next pair of all: the same order as the
-//! sort, and a customer's pairs are dropped unsorted once it is interior. Pairs whose other
-//! customer is interior are skipped on the way, as the merge would refuse them.
+//! The classic savings sorts all its pairs once. Here each customer's pairs are kept in a
+//! max-heap of their own (built in linear time), and a heap of the customers' best pairs hands
+//! out the next pair of all: the same order as the sort. A customer with two route neighbours
+//! is interior for good, so its heap is dropped unsorted, and pairs whose other customer is
+//! interior are skipped on the way, as the merge would refuse them. On Molise (50,000
+//! customers, 1,000 neighbours, 25 million pairs, one thread) the merge takes about as long as
+//! the sort did (~2.3 s against ~3 s), but nothing holds all pairs at once or a sort's buffer
+//! beside them: the savings peaks at 0.75 GB instead of 1.18.
 
 use super::{HALT_CHECK_CUSTOMERS, HALT_CHECK_PAIRS};
 use nrr_core::{DEPOT, Halt, Instance, NeighbourLists, NodeId, Route};

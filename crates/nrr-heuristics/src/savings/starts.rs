@@ -13,8 +13,10 @@ use rayon::prelude::*;
 /// [`Improved`](crate::Improved) savings per weight, rng included, but the candidate pairs
 /// (and the long neighbour lists where [`SavingsParams::neighbours`](super::SavingsParams)
 /// asks for them) are gathered once for all weights instead of once per weight: on Molise
-/// (50,000 customers, 1,000 neighbours) that saves a kd-tree query of 1,000 neighbours per
-/// customer. The weights are merged and improved side by side in the rayon pool.
+/// (50,000 customers, 1,000 neighbours, one thread) the starts of μ = 0, 1 and (over 40
+/// neighbours) 2, each improved, took 13.6 s instead of 23.8 with this and the per-customer
+/// heaps of the merge (most of it this). The weights are merged and improved side by side
+/// in the rayon pool.
 ///
 /// ```
 /// use nrr_core::{InitialSolution, Problem, SolverRng};
