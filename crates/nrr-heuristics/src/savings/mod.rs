@@ -67,8 +67,9 @@ pub struct SavingsParams {
     #[serde(skip_serializing_if = "Option::is_none")]
     pub neighbours: Option<usize>,
     /// Most candidate pairs, `n · k`, at least 1 (default: no bound): where `neighbours` would
-    /// give more, `k` is lowered to `max_pairs / n`, but never below the problem's lists. The
-    /// pairs take 16 bytes each and are sorted once per radial weight.
+    /// give more, `k` is lowered to `max_pairs / n`, but never below the problem's lists.
+    /// About half of them are kept (a pair on both lists once), 4 bytes each, and 16 bytes
+    /// each in the heaps of a radial weight while it merges.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub max_pairs: Option<usize>,
     /// Route-shape weight `λ` of `s(i, j) = d(0, i) + d(0, j) − λ · d(i, j) + …`, >= 0
