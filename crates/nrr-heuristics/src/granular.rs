@@ -5,7 +5,7 @@
 use crate::recreate::{InstanceDistances, LocalSearch, Plan};
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
-    Halt, InitialSolution, Instance, NodeId, Problem, Solution, SolverRng, StrategyError,
+    Halt, InitialSolution, Instance, Metric, NodeId, Problem, Solution, SolverRng, StrategyError,
 };
 use rand::seq::SliceRandom;
 use serde::{Deserialize, Serialize};
@@ -172,11 +172,12 @@ struct Renumbering {
 }
 
 impl Renumbering {
-    /// Instances from `RENUMBER_FROM` customers with coordinates (a matrix instance has no
-    /// plane, and a small one fits in the cache as it is).
+    /// Instances from `RENUMBER_FROM` customers whose distances come from coordinates (a
+    /// matrix would have to be copied in the new order, and a small instance fits in the cache
+    /// as it is).
     fn along_hilbert_curve(inst: &Instance) -> Option<Self> {
-        (inst.has_coordinates() && inst.num_customers() >= RENUMBER_FROM)
-            .then(|| Self::hilbert(inst))
+        let planar = inst.has_coordinates() && !matches!(inst.metric(), Metric::Explicit(_));
+        (planar && inst.num_customers() >= RENUMBER_FROM).then(|| Self::hilbert(inst))
     }
 
     /// The renumbering of `inst`'s customers (with coordinates) along a Hilbert curve.
