@@ -186,14 +186,15 @@ const NRR_HEURISTIC_SAVINGS_SHORT_MU: f64 = 2.0;
 /// beside it, mean of seeds 1–3: Molise 113,000,726 with 40 neighbours (2026-12-21; FILO2
 /// 111,704,784 at the same second), 111,291,596 with 1,000 (FILO2 111,659,615); Valle-D-Aosta
 /// 21,799,824 (21,753,690), 21,692,527 (21,744,893). The first solution comes later (one
-/// thread, Molise: 23.5 s instead of 7–18 s, 8.3 s since the pairs are merged from
-/// per-customer heaps and μ = 0 is gone) and the construction peaks at ~0.6 GiB there
-/// (`docs/experiments/2026-12-22-wide-savings.md`, `2026-12-23-savings-heaps.md`).
+/// thread, Molise: 23.5 s instead of 7–18 s; 11.6 s since the pairs are merged from
+/// per-customer heaps and μ = 0 is gone) and the construction peaks at 0.74 GiB there (was
+/// 1.1; `docs/experiments/2026-12-22-wide-savings.md`, `2026-12-23-savings-heaps.md`).
 const NRR_HEURISTIC_SAVINGS_NEIGHBOURS: usize = 1000;
 
 /// Most candidate pairs of `nrr-heuristic`'s long-list savings start: `n · k` up to 50
-/// million (about half of them kept, each a 4-byte id and, while its weight merges, 16 bytes), so instances of up to 50,000 customers get
-/// the full [`NRR_HEURISTIC_SAVINGS_NEIGHBOURS`] and a 1,000,000-customer one 50.
+/// million (about half of them kept, each a 4-byte id and, while its weight merges, 16
+/// bytes), so instances of up to 50,000 customers get the full
+/// [`NRR_HEURISTIC_SAVINGS_NEIGHBOURS`] and a 1,000,000-customer one 50.
 const NRR_HEURISTIC_SAVINGS_MAX_PAIRS: usize = 50_000_000;
 
 /// Warm-up of `nrr-heuristic`'s sub-solver: sub-problems cut in the first 10 % of the run get

@@ -127,10 +127,8 @@ impl GranularSearch {
         let mut order: Vec<u32> = (1..=inst.num_customers() as u32).collect();
         order.shuffle(rng);
         let local = curve.as_ref().map(|c| c.instance(inst));
-        let (inst_of_search, to_search) = match (&curve, &local) {
-            (Some(c), Some(l)) => (l, Some(c)),
-            _ => (inst, None),
-        };
+        let inst_of_search = local.as_ref().unwrap_or(inst);
+        let to_search = curve.as_ref();
         let map = |c: u32| to_search.map_or(c, |r| r.new_id[c as usize]);
         let d = InstanceDistances::new(inst_of_search);
         let lists = self.lists(problem, to_search);

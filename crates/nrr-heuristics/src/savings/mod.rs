@@ -29,8 +29,8 @@ pub use starts::SavingsStarts;
 /// lists, 50,000 customers take 0.2 s; with 1,000 ([`SavingsParams::neighbours`]) 10.7 s on
 /// one thread, a third in the kd-tree queries, and 0.75 GB (the merge takes each customer's
 /// pairs from a heap of its own, see `savings/pairs.rs`; several radial weights share the
-/// pairs). Each merge is `O(α(n))` (routes are
-/// undirected paths joined at their ends, route identity by union-find). Few neighbours cost
+/// pairs). Each merge is `O(α(n))` (routes are undirected paths joined at their ends, route
+/// identity by union-find). Few neighbours cost
 /// routes where customers come in towns of hundreds and a route holds ~25: on FILO2's Molise
 /// (50,000 customers) 40 neighbours give 2,091 routes and 1,000 give 2,017, 3.6 % cheaper.
 /// Works on matrix-only instances (the neighbour lists then come from the matrix).

@@ -70,7 +70,7 @@ impl Candidates {
         let k = k.min(lists.k());
         if n < 2 || k == 0 {
             // Nothing to pair (and nrr-core's lists for n = 1 have no entry for customer 1).
-            let offsets = vec![0; n];
+            let offsets = vec![0; n + 1];
             return Some(Self {
                 depot,
                 offsets,
@@ -103,7 +103,8 @@ impl Candidates {
         let blocks = blocks?;
         let total = blocks.iter().map(|(p, _)| p.len()).sum();
         let mut partners = Vec::with_capacity(total);
-        let mut offsets = Vec::with_capacity(n);
+        let mut offsets = Vec::with_capacity(n + 1);
+        offsets.push(0);
         for (p, counts) in blocks {
             for c in counts {
                 offsets.push(offsets.last().copied().unwrap_or(0) + c);
@@ -119,13 +120,7 @@ impl Candidates {
 
     /// Customer `i`'s partners.
     fn of(&self, i: NodeId) -> &[NodeId] {
-        let end = self.offsets[i as usize - 1];
-        let start = if i == 1 {
-            0
-        } else {
-            self.offsets[i as usize - 2]
-        };
-        &self.partners[start..end]
+        &self.partners[self.offsets[i as usize - 1]..self.offsets[i as usize]]
     }
 
     /// Number of candidate pairs.
