@@ -144,27 +144,30 @@ fn build_init(init: &InitConfig) -> Result<Box<dyn InitialSolution + 'static>, C
                 _ => Ok(vec![one(c)?]),
             }
         };
-    // Several starts: the cheapest of them, each improved.
-    let improved =
-        |cs: &[&Construction]| -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
-            let mut all = Vec::new();
-            for c in cs {
-                all.extend(starts(c)?);
-            }
-            Ok(match all.len() {
-                1 => all.pop().expect("one start"),
-                _ => Box::new(h::Cheapest::new(all)),
-            })
-        };
+    // Several starts: the cheapest of them, each improved (those after the first up to
+    // `up_to` customers).
+    let improved = |cs: &[&Construction],
+                    up_to: Option<usize>|
+     -> Result<Box<dyn InitialSolution + 'static>, ConfigError> {
+        let mut all = Vec::new();
+        for c in cs {
+            all.extend(starts(c)?);
+        }
+        Ok(match all.len() {
+            1 => all.pop().expect("one start"),
+            _ => Box::new(h::Cheapest::new(all).with_others_up_to(up_to)),
+        })
+    };
     let mut main = vec![&init.construction];
     main.extend(&init.extra_starts);
+    let main = improved(&main, init.extra_starts_max_customers)?;
     let built: Box<dyn InitialSolution + 'static> = match &init.alternative {
         Some(a) => Box::new(h::Alternative::new(
-            improved(&main)?,
-            improved(&[&a.construction])?,
+            main,
+            improved(&[&a.construction], None)?,
             a.params,
         )?),
-        None => improved(&main)?,
+        None => main,
     };
     Ok(match &init.fewer_routes {
         Some(f) => Box::new(

@@ -22,15 +22,17 @@ pub enum Preset {
     /// The paper's NRR configuration with the SISR sub-solver instead of POMO: the cheaper of
     /// two savings starts, radial weight 1 over 1,000 candidate neighbours
     /// (`NRR_HEURISTIC_SAVINGS_MU`, `NRR_HEURISTIC_SAVINGS_NEIGHBOURS`) and 2 over the problem's
-    /// 40 (`NRR_HEURISTIC_SAVINGS_SHORT_MU`), each improved by a granular local search over
-    /// the whole instance, or the sweep's improved the
+    /// 40 (`NRR_HEURISTIC_SAVINGS_SHORT_MU`; only up to 30,000 customers,
+    /// `NRR_HEURISTIC_EXTRA_STARTS_MAX_CUSTOMERS`), each improved by a granular local search
+    /// over the whole instance, or the sweep's improved the
     /// same way where it costs at most 15 % more (`NRR_HEURISTIC_SWEEP_WITHIN`; built only up
     /// to 30,000 customers, `NRR_HEURISTIC_SWEEP_MAX_CUSTOMERS`), then routes removed by
     /// ejection chains towards the bound the total demand sets while each removal makes it
     /// cheaper, where routes are long (`NRR_HEURISTIC_FEWER_ROUTES_MIN_ROUTE_CUSTOMERS`; up to
     /// 30,000 customers, `NRR_HEURISTIC_FEWER_ROUTES_MAX_CUSTOMERS`), disjoint
     /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
-    /// rule: 200 customers, at least 16 tours up to 1/8 of the customers), random scores,
+    /// rule: 200 customers, at least 16 tours up to 1/8 of the customers; one partition kept
+    /// for `⌈n / 50,000⌉` iterations, `NRR_HEURISTIC_SG_KEEP_PARTITION_PER`), random scores,
     /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
     /// the run (`NRR_HEURISTIC_RUN_COOLING`), its ruins grow on long tours
     /// (`NRR_HEURISTIC_STRING_SHARE`), its first sub-solves are short
@@ -90,6 +92,12 @@ pub const NRR_HEURISTIC_SG_MAX_CUSTOMERS: usize = 4000;
 /// from 0.35 % to 1.60 % at 30 s; with this cap no X instance (n ≤ 1,000) gets SGs beyond the
 /// size target, while Flanders2 (cap 3,750) and Brussels2 (2,000) keep their 16 tours.
 pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
+
+/// Customers per call that one SG partition of `nrr-heuristic` serves: a partition is rebuilt
+/// every `⌈n / 50,000⌉` calls (every call up to Molise's 50,000, every 20th at 1,000,000). The
+/// full build grows with `n` while an iteration recreates 16 SGs whatever `n`: at 1,000,000
+/// customers it was half of an iteration's time (perf, two threads).
+pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
@@ -174,6 +182,13 @@ const NRR_HEURISTIC_SAVINGS_MU: f64 = 1.0;
 /// the local search, classic savings 8.24 %); Flanders2 at 154 s: 1.42 % from the μ = 2
 /// start, 2.19 % from μ = 1, 2.66 % from classic savings (seed 1, 2026-12-17).
 const NRR_HEURISTIC_SAVINGS_SHORT_MU: f64 = 2.0;
+
+/// Largest instance that gets `nrr-heuristic`'s second savings start
+/// ([`NRR_HEURISTIC_SAVINGS_SHORT_MU`]): it was the cheapest only where routes are long
+/// (Brussels2, Flanders2: 15,000 and 30,000 customers), 3.5 % dearer on Valle-D-Aosta, 5.8 % on
+/// Molise, 1.1 % on a generated mixed 100k after the local search; at 1,000,000 customers
+/// it held a thread for ~30 s after the cheaper start was done (two threads).
+const NRR_HEURISTIC_EXTRA_STARTS_MAX_CUSTOMERS: usize = 30_000;
 
 /// Candidate neighbours per customer of `nrr-heuristic`'s savings start of weight
 /// [`NRR_HEURISTIC_SAVINGS_MU`] (the problem's lists hold 40). Where towns hold hundreds of
@@ -284,6 +299,7 @@ impl Preset {
                         mu: RadialWeights::One(NRR_HEURISTIC_SAVINGS_SHORT_MU),
                         ..SavingsParams::default()
                     })],
+                    extra_starts_max_customers: Some(NRR_HEURISTIC_EXTRA_STARTS_MAX_CUSTOMERS),
                     local_search: Some(GranularParams::default()),
                     alternative: Some(AlternativeConfig::new(
                         Construction::Sweep(SweepParams::default()),
@@ -306,6 +322,7 @@ impl Preset {
                         max_customers: Some(NRR_HEURISTIC_SG_MAX_CUSTOMERS),
                         max_share: NRR_HEURISTIC_SG_MAX_SHARE,
                         one_thread_whole_up_to: Some(NRR_HEURISTIC_ONE_THREAD_WHOLE_UP_TO),
+                        keep_partition_per: Some(NRR_HEURISTIC_SG_KEEP_PARTITION_PER),
                         ..AdjacencyParams::default()
                     }),
                     ScorerConfig::Random,

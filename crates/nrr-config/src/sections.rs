@@ -36,6 +36,10 @@ pub struct InitConfig {
     /// by default. In TOML an array of tables, `[[init.extra_starts]]`, each with its `kind`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub extra_starts: Vec<Construction>,
+    /// Instances of more customers than this get `construction` only, without the extra
+    /// starts (default: no limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub extra_starts_max_customers: Option<usize>,
     /// A granular local search over the whole instance run on the constructed solution
     /// (`Improved`); none when absent.
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -55,6 +59,7 @@ impl Default for InitConfig {
         Self {
             construction: Construction::Savings(SavingsParams::default()),
             extra_starts: Vec::new(),
+            extra_starts_max_customers: None,
             local_search: None,
             alternative: None,
             fewer_routes: None,

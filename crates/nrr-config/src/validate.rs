@@ -4,7 +4,7 @@
 
 use crate::sections::*;
 use crate::{ConfigError, SolverConfig};
-use nrr_core::params::{ParamError, Params};
+use nrr_core::params::{Check, ParamError, Params};
 
 impl From<ParamError> for ConfigError {
     fn from(e: ParamError) -> Self {
@@ -41,6 +41,11 @@ fn validate_init(init: &InitConfig) -> Result<(), ParamError> {
     for (k, c) in init.extra_starts.iter().enumerate() {
         validate_construction(&format!("init.extra_starts[{k}]"), c)?;
     }
+    Check::under("init").at_least_if_set(
+        "extra_starts_max_customers",
+        init.extra_starts_max_customers,
+        1,
+    )?;
     if let Some(ls) = &init.local_search {
         ls.validate_under("init.local_search")?;
     }

@@ -28,6 +28,11 @@ use std::collections::BinaryHeap;
 /// sorts their links (`O(n · links · log(n · links))`: at most 300,000 pairs at 30,000
 /// customers), then grows the SGs in `O(L log L)` for the `L` distinct tour pairs.
 ///
+/// On large instances a partition can serve several calls
+/// ([`AdjacencyParams::keep_partition_per`]): between two full builds a call only regroups the
+/// current tours by the SG their customers belong to (`O(n)`, no sorting, no random draw), so
+/// the tours a recreation made form the SG it recreated.
+///
 /// ```
 /// use nrr_heuristics::adjacency::{AdjacencyParams, AdjacencySubGraphs};
 /// use nrr_core::SubGraphBuilder;
@@ -43,6 +48,58 @@ use std::collections::BinaryHeap;
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct AdjacencySubGraphs {
     params: AdjacencyParams,
+    kept: Option<KeptPartition>,
+}
+
+/// A partition kept for later calls ([`AdjacencyParams::keep_partition_per`]).
+#[derive(Debug, Clone, PartialEq, Default)]
+struct KeptPartition {
+    /// The SG of every node as the last full build grouped them (the depot: `u32::MAX`).
+    sg_of: Vec<u32>,
+    /// Number of SGs of that build.
+    count: usize,
+    /// Calls it may still serve.
+    calls_left: usize,
+}
+
+impl KeptPartition {
+    /// The partition of `groups` (tour ids of `state`), for `calls` more calls.
+    fn new(state: &WorkingSolution, groups: &[Vec<TourId>], nodes: usize, calls: usize) -> Self {
+        let mut sg_of = vec![u32::MAX; nodes];
+        for (g, tours) in groups.iter().enumerate() {
+            for &t in tours {
+                for &c in state.tour(t).customers() {
+                    sg_of[c as usize] = g as u32;
+                }
+            }
+        }
+        Self {
+            sg_of,
+            count: groups.len(),
+            calls_left: calls,
+        }
+    }
+
+    /// The current tours grouped by the SG of their customers, or `None` when the partition
+    /// has served its calls, belongs to another instance, or a tour now spans two SGs (or
+    /// holds a customer it did not place).
+    fn regroup(&mut self, state: &WorkingSolution, nodes: usize) -> Option<Vec<Vec<TourId>>> {
+        if self.calls_left == 0 || self.sg_of.len() != nodes {
+            return None;
+        }
+        let mut groups = vec![Vec::new(); self.count];
+        for (t, tour) in state.tours().iter().enumerate() {
+            let (&first, rest) = tour.customers().split_first()?;
+            let g = self.sg_of[first as usize];
+            if g == u32::MAX || rest.iter().any(|&c| self.sg_of[c as usize] != g) {
+                return None;
+            }
+            groups[g as usize].push(t);
+        }
+        self.calls_left -= 1;
+        groups.retain(|g| !g.is_empty());
+        Some(groups)
+    }
 }
 
 /// Parameters of [`AdjacencySubGraphs`]: the closing rule's as in [`SweepSgParams`], and the
@@ -74,6 +131,13 @@ pub struct AdjacencyParams {
     /// count is rayon's, at the call.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub one_thread_whole_up_to: Option<usize>,
+    /// Instances of more customers than this keep a partition for several calls, at least 1
+    /// (default: a new partition every call): one full build serves `⌈customers /
+    /// keep_partition_per⌉` calls, as long as every tour stays within one of its SGs. A full
+    /// build is `O(n log n)` and serial, while an iteration recreates a fixed number of SGs:
+    /// at 1,000,000 customers the build took half of an iteration's time.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub keep_partition_per: Option<usize>,
 }
 
 impl Default for AdjacencyParams {
@@ -87,6 +151,7 @@ impl Default for AdjacencyParams {
             max_share: sweep.max_share,
             links: 5,
             one_thread_whole_up_to: None,
+            keep_partition_per: None,
         }
     }
 }
@@ -101,7 +166,11 @@ impl Params for AdjacencyParams {
             self.max_customers,
             self.max_share,
         )?;
-        c.at_least("links", self.links as u64, 1)
+        c.at_least("links", self.links as u64, 1)?;
+        if let Some(per) = self.keep_partition_per {
+            c.at_least("keep_partition_per", per as u64, 1)?;
+        }
+        Ok(())
     }
 }
 
@@ -109,7 +178,7 @@ impl AdjacencySubGraphs {
     /// The builder with `params`, or the first value out of range.
     pub fn new(params: AdjacencyParams) -> Result<Self, ParamError> {
         params.validate()?;
-        Ok(Self { params })
+        Ok(Self { params, kept: None })
     }
 
     /// Its parameters.
@@ -187,7 +256,39 @@ impl SubGraphBuilder for AdjacencySubGraphs {
         {
             return Ok(vec![SubGraph::new(state, (0..t).collect())]);
         }
-        let rule = self.closing_rule(customers);
+        let nodes = problem.instance().num_nodes();
+        let calls = self
+            .params
+            .keep_partition_per
+            .map_or(1, |per| customers.div_ceil(per));
+        let kept = self.kept.as_mut().and_then(|k| k.regroup(state, nodes));
+        let groups = match kept {
+            Some(groups) => groups,
+            None => {
+                let groups = self.partition(problem, state, &sizes, rng);
+                self.kept =
+                    (calls > 1).then(|| KeptPartition::new(state, &groups, nodes, calls - 1));
+                groups
+            }
+        };
+        Ok(groups
+            .into_iter()
+            .map(|g| SubGraph::new(state, g))
+            .collect())
+    }
+}
+
+impl AdjacencySubGraphs {
+    /// A fresh partition of the tours (`sizes`: their customer counts), grown along their links.
+    fn partition(
+        &self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        sizes: &[usize],
+        rng: &mut SolverRng,
+    ) -> Vec<Vec<TourId>> {
+        let t = sizes.len();
+        let rule = self.closing_rule(sizes.iter().sum());
         let adjacency = tour_links(problem, state, self.params.links);
         // Random tie-breaks and a random order of fresh starts, drawn once per call.
         let tie: Vec<u32> = (0..t).map(|_| rng.random()).collect();
@@ -235,12 +336,9 @@ impl SubGraphBuilder for AdjacencySubGraphs {
             }
         }
         if !current.is_empty() {
-            merge_leftover(&mut groups, current, &group_of, &adjacency, &sizes, rule);
+            merge_leftover(&mut groups, current, &group_of, &adjacency, sizes, rule);
         }
-        Ok(groups
-            .into_iter()
-            .map(|g| SubGraph::new(state, g))
-            .collect())
+        groups
     }
 }
 
@@ -413,6 +511,106 @@ mod tests {
         assert_eq!(whole[0].tours(), (0..24).collect::<Vec<_>>());
         assert_eq!(build(240, 2).len(), 4, "two threads: the usual SGs");
         assert_eq!(build(239, 1).len(), 4, "more customers than the bound");
+    }
+
+    /// The customer sets of `sgs`, sorted, to compare partitions across tour renumberings.
+    fn customer_sets(state: &WorkingSolution, sgs: &[SubGraph]) -> Vec<Vec<u32>> {
+        let mut sets: Vec<Vec<u32>> = sgs
+            .iter()
+            .map(|g| {
+                let mut c: Vec<u32> = g
+                    .tours()
+                    .iter()
+                    .flat_map(|&t| state.tour(t).customers().to_vec())
+                    .collect();
+                c.sort_unstable();
+                c
+            })
+            .collect();
+        sets.sort();
+        sets
+    }
+
+    #[test]
+    fn a_kept_partition_regroups_recreated_tours_until_its_calls_are_spent() {
+        let (problem, mut state) = strips(6, 6, 10);
+        // 360 customers, one partition per ⌈360 / 100⌉ = 4 calls.
+        let mut builder = AdjacencySubGraphs::new(AdjacencyParams {
+            target: 40,
+            min_tours: 2,
+            keep_partition_per: Some(100),
+            ..AdjacencyParams::default()
+        })
+        .unwrap();
+        let mut rng = SolverRng::seed_from_u64(5);
+        let first = builder.build(&problem, &state, &mut rng).unwrap();
+        let sets = customer_sets(&state, &first);
+        let after_build = rng.clone();
+
+        // Recreate the first SG: its tours, split in halves, become its new tours.
+        let old = first[0].tours().to_vec();
+        let halves: Vec<Vec<u32>> = old
+            .iter()
+            .flat_map(|&t| {
+                let c = state.tour(t).customers().to_vec();
+                vec![c[..5].to_vec(), c[5..].to_vec()]
+            })
+            .collect();
+        state.replace(problem.instance(), &old, halves);
+        let second = builder.build(&problem, &state, &mut rng).unwrap();
+        assert_eq!(
+            customer_sets(&state, &second),
+            sets,
+            "the same customer sets"
+        );
+        assert_eq!(
+            rng, after_build,
+            "no random draw while the partition is kept"
+        );
+        let split = second.iter().find(|g| {
+            g.num_customers() == first[0].num_customers() && g.tours().len() == 2 * old.len()
+        });
+        assert!(split.is_some(), "the halves form the recreated SG");
+
+        for _ in 0..2 {
+            builder.build(&problem, &state, &mut rng).unwrap();
+        }
+        assert_eq!(rng, after_build, "four calls served by one build");
+        let fifth = builder.build(&problem, &state, &mut rng).unwrap();
+        assert_ne!(rng, after_build, "the fifth call builds a new partition");
+        assert_ne!(customer_sets(&state, &fifth), sets);
+    }
+
+    #[test]
+    fn a_tour_across_two_kept_sgs_forces_a_new_partition() {
+        let (problem, mut state) = strips(6, 6, 10);
+        let mut builder = AdjacencySubGraphs::new(AdjacencyParams {
+            target: 40,
+            min_tours: 2,
+            keep_partition_per: Some(10),
+            ..AdjacencyParams::default()
+        })
+        .unwrap();
+        let mut rng = SolverRng::seed_from_u64(5);
+        let first = builder.build(&problem, &state, &mut rng).unwrap();
+        let after_build = rng.clone();
+        // Swap the first customers of a tour of SG 0 and a tour of SG 1.
+        let (a, b) = (first[0].tours()[0], first[1].tours()[0]);
+        let (mut ra, mut rb) = (
+            state.tour(a).customers().to_vec(),
+            state.tour(b).customers().to_vec(),
+        );
+        std::mem::swap(&mut ra[0], &mut rb[0]);
+        state.replace(problem.instance(), &[a, b], vec![ra, rb]);
+        let second = builder.build(&problem, &state, &mut rng).unwrap();
+        assert_ne!(rng, after_build, "a new partition was drawn");
+        let mut seen = vec![0; state.tours().len()];
+        for g in &second {
+            for &t in g.tours() {
+                seen[t] += 1;
+            }
+        }
+        assert!(seen.iter().all(|&k| k == 1), "every tour in exactly one SG");
     }
 
     #[test]

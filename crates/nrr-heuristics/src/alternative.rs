@@ -149,6 +149,7 @@ impl<I: InitialSolution, A: InitialSolution> InitialSolution for Alternative<I, 
 pub struct Cheapest {
     starts: Vec<Box<dyn InitialSolution>>,
     name: String,
+    others_up_to: Option<usize>,
 }
 
 impl Cheapest {
@@ -160,7 +161,18 @@ impl Cheapest {
         assert!(!starts.is_empty(), "Cheapest needs at least one start");
         let names: Vec<&str> = starts.iter().map(|s| s.name()).collect();
         let name = format!("cheapest({})", names.join(","));
-        Self { starts, name }
+        Self {
+            starts,
+            name,
+            others_up_to: None,
+        }
+    }
+
+    /// Builds the starts after the first only on instances of at most `max` customers (`None`:
+    /// on all); above, the first start's solution is returned as it is, with its rng.
+    pub fn with_others_up_to(mut self, max: Option<usize>) -> Self {
+        self.others_up_to = max;
+        self
     }
 }
 
@@ -168,6 +180,7 @@ impl std::fmt::Debug for Cheapest {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         f.debug_struct("Cheapest")
             .field("name", &self.name)
+            .field("others_up_to", &self.others_up_to)
             .finish()
     }
 }
@@ -184,8 +197,11 @@ impl InitialSolution for Cheapest {
         rng: &mut SolverRng,
     ) -> Result<Solution, StrategyError> {
         let origin = rng.clone();
-        let built: Vec<(Result<Solution, StrategyError>, SolverRng)> = self
-            .starts
+        let all = match self.others_up_to {
+            Some(max) if problem.instance().num_customers() > max => 1,
+            _ => self.starts.len(),
+        };
+        let built: Vec<(Result<Solution, StrategyError>, SolverRng)> = self.starts[..all]
             .par_iter_mut()
             .map(|start| {
                 let mut own = origin.clone();
@@ -333,6 +349,24 @@ mod tests {
                 .initial(&matrix, &nrr_core::Halt::never(), &mut rng())
                 .is_err()
         );
+    }
+
+    #[test]
+    fn cheapest_builds_the_other_starts_only_up_to_its_size() {
+        let problem = x101();
+        let rng = || SolverRng::seed_from_u64(4);
+        let starts = || -> Vec<Box<dyn InitialSolution>> {
+            vec![
+                Box::new(Improved::new(Sweep::default())),
+                Box::new(Improved::new(Savings::default())),
+            ]
+        };
+        let sweep = run(&mut Improved::new(Sweep::default()), &problem, &mut rng());
+        let savings = run(&mut Improved::new(Savings::default()), &problem, &mut rng());
+        for (max, expected) in [(None, &savings), (Some(100), &savings), (Some(99), &sweep)] {
+            let mut init = Cheapest::new(starts()).with_others_up_to(max);
+            assert_eq!(&run(&mut init, &problem, &mut rng()), expected, "{max:?}");
+        }
     }
 
     #[test]
