@@ -96,7 +96,8 @@ pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
 /// Customers per call that one SG partition of `nrr-heuristic` serves: a partition is rebuilt
 /// every `⌈n / 50,000⌉` calls (every call up to Molise's 50,000, every 20th at 1,000,000). The
 /// full build grows with `n` while an iteration recreates 16 SGs whatever `n`: at 1,000,000
-/// customers it was half of an iteration's time (perf, two threads).
+/// customers it was half of an iteration's time (perf, two threads); kept, 1.7 → 4.1
+/// iterations a second there (`docs/experiments/2026-12-23-million-iterations.md`).
 pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
@@ -187,7 +188,8 @@ const NRR_HEURISTIC_SAVINGS_SHORT_MU: f64 = 2.0;
 /// ([`NRR_HEURISTIC_SAVINGS_SHORT_MU`]): it was the cheapest only where routes are long
 /// (Brussels2, Flanders2: 15,000 and 30,000 customers), 3.5 % dearer on Valle-D-Aosta, 5.8 % on
 /// Molise, 1.1 % on a generated mixed 100k after the local search; at 1,000,000 customers
-/// it held a thread for ~30 s after the cheaper start was done (two threads).
+/// it held a thread for ~30 s after the cheaper start was done: first solution 85.6 → 56.4 s
+/// on two threads, 148 → 67 s on one (same start).
 const NRR_HEURISTIC_EXTRA_STARTS_MAX_CUSTOMERS: usize = 30_000;
 
 /// Candidate neighbours per customer of `nrr-heuristic`'s savings start of weight

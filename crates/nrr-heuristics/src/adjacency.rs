@@ -167,10 +167,7 @@ impl Params for AdjacencyParams {
             self.max_share,
         )?;
         c.at_least("links", self.links as u64, 1)?;
-        if let Some(per) = self.keep_partition_per {
-            c.at_least("keep_partition_per", per as u64, 1)?;
-        }
-        Ok(())
+        c.at_least_if_set("keep_partition_per", self.keep_partition_per, 1)
     }
 }
 
