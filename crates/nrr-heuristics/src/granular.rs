@@ -127,19 +127,22 @@ impl GranularSearch {
         let mut order: Vec<u32> = (1..=inst.num_customers() as u32).collect();
         order.shuffle(rng);
         let local = curve.as_ref().map(|c| c.instance(inst));
-        let inst_of_search = local.as_ref().unwrap_or(inst);
-        let to_search = curve.as_ref();
-        let map = |c: u32| to_search.map_or(c, |r| r.new_id[c as usize]);
-        let d = InstanceDistances::new(inst_of_search);
-        let lists = self.lists(problem, to_search);
-        let routes: Vec<Vec<u32>> = solution
-            .routes()
-            .iter()
-            .map(|r| r.iter().map(|&c| map(c)).collect())
-            .collect();
+        let d = InstanceDistances::new(local.as_ref().unwrap_or(inst));
+        let lists = self.lists(problem, curve.as_ref());
+        // Customer ids into the search's numbering and back.
+        let ids = |c: &[NodeId], back: bool| -> Vec<NodeId> {
+            match &curve {
+                Some(r) => {
+                    let by = if back { &r.old_id } else { &r.new_id };
+                    c.iter().map(|&x| by[x as usize]).collect()
+                }
+                None => c.to_vec(),
+            }
+        };
+        let routes: Vec<Vec<NodeId>> = solution.routes().iter().map(|r| ids(r, false)).collect();
         let mut plan = Plan::from_routes(&d, &routes);
         let before = plan.cost;
-        let order: Vec<u32> = order.into_iter().map(map).collect();
+        let order = ids(&order, false);
         let mut ls = LocalSearch::new(&d, &lists, self.params.neighbours);
         // A queue round ends when no queued customer had a move left; moves that a load
         // change elsewhere made feasible are found by the next round over everybody.
@@ -148,16 +151,7 @@ impl GranularSearch {
             return solution.clone();
         }
         let found = plan.to_solution();
-        match to_search {
-            None => found,
-            Some(r) => Solution::new(
-                found
-                    .routes()
-                    .iter()
-                    .map(|route| route.iter().map(|&c| r.old_id[c as usize]).collect())
-                    .collect(),
-            ),
-        }
+        Solution::new(found.routes().iter().map(|r| ids(r, true)).collect())
     }
 }
 

@@ -107,7 +107,7 @@ impl Candidates {
         offsets.push(0);
         for (p, counts) in blocks {
             for c in counts {
-                offsets.push(offsets.last().copied().unwrap_or(0) + c);
+                offsets.push(offsets[offsets.len() - 1] + c);
             }
             partners.extend(p);
         }
