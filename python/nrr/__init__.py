@@ -160,6 +160,9 @@ def solve(
     ``scorer``: an object with ``score(state, subgraphs) -> sequence of floats`` (one per SG,
     higher = rebuild first) replacing the configuration's scorer; with ``needs_features =
     True`` its ``subgraphs`` carry the NSF's inputs (``features``, ``members``, ``mask``).
+    A scorer with ``observe(indices, gains)`` is told, after every call, which of its SGs were
+    recreated (indices into that call's ``subgraphs``) and what each recreation gained (cost
+    before less after), before the engine accepts or rejects the step.
     ``recreate``: an object with ``recreate(subproblems) -> list of routes per sub-problem``
     (routes as lists of the sub-problem's customers 1..m) replacing the configuration's
     recreate; the engine checks every solution it returns. An exception raised in either, or

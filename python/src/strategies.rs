@@ -8,8 +8,8 @@
 
 use crate::views::{NsfInputs, RunData, State, SubGraphs, SubProblemView};
 use nrr_core::{
-    Event, Observer, Problem, Recreate, ScoreContext, Scorer, Solution, SolverRng, StrategyError,
-    SubGraph, SubProblem, WorkingSolution,
+    Event, Observer, Problem, Recreate, ScoreContext, Scorer, SgOutcome, Solution, SolverRng,
+    StrategyError, SubGraph, SubProblem, WorkingSolution,
 };
 use nrr_heuristics::PotentialScorer;
 use nrr_neural::nsf::features::{sg_features, sg_members};
@@ -89,6 +89,9 @@ pub struct PyScorer {
     /// The tour and SG memory the SG meta features need across calls, when the scorer asked
     /// for them (`needs_features = True`).
     signals: Option<PotentialScorer>,
+    /// Whether the object has an `observe(indices, gains)` method to tell what the chosen SGs
+    /// gained.
+    observes: bool,
 }
 
 impl PyScorer {
@@ -103,12 +106,16 @@ impl PyScorer {
             Ok(flag) => flag.is_truthy()?,
             Err(_) => false,
         };
+        let observes = object
+            .getattr("observe")
+            .is_ok_and(|method| method.is_callable());
         Ok(Self {
             object: object.clone().unbind(),
             name: strategy_name(object)?,
             run,
             failure,
             signals: needs_features.then(PotentialScorer::default),
+            observes,
         })
     }
 
@@ -204,6 +211,36 @@ impl Scorer for PyScorer {
     ) -> Result<Vec<f64>, StrategyError> {
         self.call(problem, state, subgraphs, context)
             .map_err(|e| self.failure.record(e))
+    }
+
+    /// Calls `observe(indices, gains)` (two NumPy arrays: the chosen SGs' indices into the
+    /// last `subgraphs`, what each recreation gained) when the object has it; an exception
+    /// stops the run and is re-raised by `solve`.
+    fn observe(
+        &mut self,
+        _: &Problem,
+        _: &WorkingSolution,
+        _: &[SubGraph],
+        outcomes: &[SgOutcome],
+    ) {
+        if !self.observes {
+            return;
+        }
+        let result = Python::attach(|py| {
+            let indices: Vec<i64> = outcomes.iter().map(|o| o.subgraph as i64).collect();
+            let gains: Vec<f64> = outcomes.iter().map(|o| o.gain).collect();
+            self.object.bind(py).call_method1(
+                "observe",
+                (
+                    PyArray1::from_vec(py, indices),
+                    PyArray1::from_vec(py, gains),
+                ),
+            )?;
+            Ok::<(), PyErr>(())
+        });
+        if let Err(e) = result {
+            self.failure.record(e);
+        }
     }
 }
 

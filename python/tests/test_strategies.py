@@ -174,6 +174,41 @@ def test_an_exception_in_a_callback_ends_the_run_with_it():
         nrr.solve(X101, iterations=50, time=600, callback=callback)
 
 
+class Observing(Seen):
+    """Prefers large SGs and keeps what it is told about the recreated ones."""
+
+    def __init__(self, fail_at=None):
+        super().__init__()
+        self.told = []
+        self.fail_at = fail_at
+
+    def observe(self, indices, gains):
+        if len(self.told) == self.fail_at:
+            raise LookupError("observe bug")
+        self.told.append((indices, gains))
+
+
+def test_a_scorer_with_observe_is_told_what_its_chosen_sgs_gained():
+    scorer = Observing()
+    result = nrr.solve(X101, iterations=6, time=600, scorer=scorer, seed=2)
+    assert len(scorer.told) == len(scorer.calls) == 6
+    for (state, sgs), (indices, gains) in zip(scorer.calls, scorer.told):
+        assert indices.dtype == np.int64 and gains.dtype == np.float64
+        assert len(indices) == len(gains) >= 1
+        assert np.all((0 <= indices) & (indices < len(sgs)))
+        # The scores are the sizes: a largest SG is always among the chosen.
+        assert np.asarray(sgs.sizes)[indices].max() == np.max(sgs.sizes)
+    told = sum(float(np.maximum(g, 0).sum()) for _, g in scorer.told)
+    assert result.initial_cost - result.cost <= told + 1e-6
+    # Observing changes nothing in the run.
+    assert nrr.solve(X101, iterations=6, time=600, scorer=Seen(), seed=2).routes == result.routes
+
+
+def test_an_exception_in_observe_is_raised_by_solve():
+    with pytest.raises(LookupError, match="observe bug"):
+        nrr.solve(X101, iterations=20, time=600, scorer=Observing(fail_at=2))
+
+
 class Recreates:
     def recreate(self, subproblems):
         raise RuntimeError("recreate bug")

@@ -9,6 +9,7 @@ mod models;
 mod plot;
 mod run_spec;
 mod sg_data;
+mod sg_log;
 mod signals;
 mod solve;
 
@@ -35,6 +36,9 @@ enum Command {
     /// Label every candidate sub-graph of sampled iterations with the improvement its
     /// recreation achieves: training data for the neural scoring function (`.npz`).
     SgData(sg_data::Args),
+    /// Record every sub-graph a run recreated, with its trial features and gain: training
+    /// data for the learned delegate scorer (`.npz`).
+    SgLog(sg_log::Args),
 }
 
 fn main() -> std::process::ExitCode {
@@ -46,6 +50,7 @@ fn main() -> std::process::ExitCode {
         Command::Bench(args) => bench::run(args),
         Command::Plot(args) => plot::run(args),
         Command::SgData(args) => sg_data::run(args),
+        Command::SgLog(args) => sg_log::run(args),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,

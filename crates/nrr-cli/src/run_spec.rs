@@ -33,14 +33,16 @@ pub struct ConfigArgs {
     /// the kind's defaults). Repeatable; applied in order, after the other flags.
     #[arg(long = "set", value_name = "KEY=VALUE")]
     set: Vec<String>,
-    /// Shorthand for `--set search.scorer.kind=K`: random, potential or nsf (loop methods).
+    /// Shorthand for `--set search.scorer.kind=K`: random, potential, recency, nsf or delegate
+    /// (loop methods).
     #[arg(long, value_name = "K")]
     scorer: Option<String>,
-    /// Shorthand for `--set search.scorer.model=PREFIX` (`--scorer nsf`): the path prefix of
-    /// `<prefix>.json` and its two ONNX graphs [default: the shipped nsf-sisr]
+    /// Shorthand for `--set search.scorer.model=PREFIX` (`--scorer nsf` or `delegate`): the path
+    /// prefix of `<prefix>.json` and its ONNX graphs [default: the shipped nsf-sisr or
+    /// delegate-sisr]
     #[arg(long, value_name = "PREFIX")]
     nsf_model: Option<PathBuf>,
-    /// Shorthand for `--set search.scorer.exploration=W` (`--scorer nsf`).
+    /// Shorthand for `--set search.scorer.exploration=W` (`--scorer nsf` or `delegate`).
     #[arg(long, value_name = "W")]
     nsf_exploration: Option<f64>,
     /// Shorthand for `--set search.subgraphs.target=N`: customers per sub-graph (sweep and
@@ -264,13 +266,13 @@ impl ConfigArgs {
             (
                 "--nsf-model",
                 "scorer.model",
-                &["nsf"][..],
+                &["nsf", "delegate"][..],
                 self.nsf_model.as_deref().map(path),
             ),
             (
                 "--nsf-exploration",
                 "scorer.exploration",
-                &["nsf"],
+                &["nsf", "delegate"],
                 self.nsf_exploration.map(|w| w.to_string()),
             ),
             (

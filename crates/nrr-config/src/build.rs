@@ -219,6 +219,7 @@ fn build_scorer(
     Ok(match c {
         ScorerConfig::Random => Box::new(h::RandomScorer),
         ScorerConfig::Potential(p) => Box::new(h::PotentialScorer::new(p.clone())?),
+        ScorerConfig::Recency => Box::new(h::RecencyScorer::default()),
         ScorerConfig::Fallback { primary, fallback } => Box::new(nrr_core::FallbackScorer::new(
             build_scorer(primary, resources)?,
             build_scorer(fallback, resources)?,
@@ -234,6 +235,20 @@ fn build_scorer(
         ScorerConfig::Nsf(_) => {
             let _ = resources;
             return Err(ConfigError::NeuralDisabled { part: "NSF scorer" });
+        }
+        #[cfg(feature = "neural")]
+        ScorerConfig::Delegate(p) => {
+            let model = resources.load("delegate model", &p.model, |path, backend| {
+                nrr_neural::DelegateModel::load(path, backend)
+            })?;
+            Box::new(nrr_neural::DelegateScorer::new(model, p.clone())?)
+        }
+        #[cfg(not(feature = "neural"))]
+        ScorerConfig::Delegate(_) => {
+            let _ = resources;
+            return Err(ConfigError::NeuralDisabled {
+                part: "delegate scorer",
+            });
         }
     })
 }

@@ -84,11 +84,13 @@ impl SolverConfig {
     pub fn uses_models(&self) -> bool {
         fn learned(scorer: &sections::ScorerConfig) -> bool {
             match scorer {
-                sections::ScorerConfig::Nsf(_) => true,
+                sections::ScorerConfig::Nsf(_) | sections::ScorerConfig::Delegate(_) => true,
                 sections::ScorerConfig::Fallback { primary, fallback } => {
                     learned(primary) || learned(fallback)
                 }
-                sections::ScorerConfig::Random | sections::ScorerConfig::Potential(_) => false,
+                sections::ScorerConfig::Random
+                | sections::ScorerConfig::Potential(_)
+                | sections::ScorerConfig::Recency => false,
             }
         }
         self.search.as_ref().is_some_and(|s| {

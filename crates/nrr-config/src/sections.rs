@@ -22,7 +22,7 @@ pub use nrr_heuristics::{
     RadialWeights, SavingsParams, SisrParams, SweepDirection, SweepParams, SweepSgParams,
     TourKnnParams,
 };
-pub use nrr_neural::{NsfParams, PomoParams};
+pub use nrr_neural::{DelegateParams, NsfParams, PomoParams};
 
 /// How the first solution is built (and a fresh restart's).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -177,6 +177,11 @@ pub enum ScorerConfig {
     Random,
     /// The hand-made potential score (`PotentialScorer`).
     Potential(PotentialParams),
+    /// Where the sub-solver has not been for longest (`RecencyScorer`).
+    Recency,
+    /// The learned delegate: predicted gain from the SGs' trial history (`DelegateScorer`,
+    /// feature `neural`).
+    Delegate(DelegateParams),
     /// The learned neural scoring function (`NsfScorer`, feature `neural`).
     Nsf(NsfParams),
     /// `primary`'s scores; a call it fails is answered by `fallback` (`FallbackScorer`, which
@@ -271,6 +276,8 @@ impl ScorerConfig {
         match self {
             ScorerConfig::Random => "random",
             ScorerConfig::Potential(_) => "potential",
+            ScorerConfig::Recency => "recency",
+            ScorerConfig::Delegate(_) => "delegate",
             ScorerConfig::Nsf(_) => "nsf",
             ScorerConfig::Fallback { .. } => "fallback",
         }

@@ -67,9 +67,10 @@ pub(crate) fn validate_scorer(scorer: &ScorerConfig) -> Result<(), ParamError> {
 /// The ranges of a scorer section at `prefix` (a fallback scorer's nested ones below it).
 fn validate_scorer_at(prefix: &str, scorer: &ScorerConfig) -> Result<(), ParamError> {
     match scorer {
-        ScorerConfig::Random => Ok(()),
+        ScorerConfig::Random | ScorerConfig::Recency => Ok(()),
         ScorerConfig::Potential(p) => p.validate_under(prefix),
         ScorerConfig::Nsf(p) => p.validate_under(prefix),
+        ScorerConfig::Delegate(p) => p.validate_under(prefix),
         ScorerConfig::Fallback { primary, fallback } => {
             validate_scorer_at(&format!("{prefix}.primary"), primary)?;
             validate_scorer_at(&format!("{prefix}.fallback"), fallback)

@@ -7,7 +7,7 @@ use crate::state::{Problem, WorkingSolution};
 use crate::stop::{Halt, Stop};
 use crate::strategy::{
     AcceptContext, Acceptance, InitialSolution, Keep, Recreate, ScoreContext, Scorer, Selector,
-    SolverRng, StrategyError, SubGraphBuilder,
+    SgOutcome, SolverRng, StrategyError, SubGraphBuilder,
 };
 use crate::subgraph::{SubGraph, SubProblem};
 use rand::SeedableRng;
@@ -636,6 +636,14 @@ impl<'a> Run<'a> {
                 gain: sub.current_cost() - cost,
             });
         }
+        let outcomes: Vec<SgOutcome> = recreated
+            .iter()
+            .map(|r| SgOutcome {
+                subgraph: r.subgraph,
+                gain: r.gain,
+            })
+            .collect();
+        self.scorer.observe(problem, state, &subgraphs, &outcomes);
         self.stats.subgraphs_recreated += recreated.len() as u64;
         self.stats.time_recreate += t.elapsed();
 

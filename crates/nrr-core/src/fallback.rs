@@ -1,7 +1,7 @@
 //! [`FallbackScorer`]: a scorer that answers with a second scorer where the first one fails.
 
 use crate::state::{Problem, WorkingSolution};
-use crate::strategy::{ScoreContext, Scorer, SolverRng, StrategyError};
+use crate::strategy::{ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError};
 use crate::subgraph::SubGraph;
 
 /// What a [`FallbackScorer`] did so far.
@@ -147,6 +147,19 @@ impl<P: Scorer, F: Scorer> Scorer for FallbackScorer<P, F> {
         self.fallback
             .score(problem, state, subgraphs, context, rng)
             .map_err(|fallback| FallbackError { primary, fallback }.into())
+    }
+
+    /// Both scorers see every outcome, so that either one's memory is current whichever
+    /// answered the call.
+    fn observe(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        outcomes: &[SgOutcome],
+    ) {
+        self.primary.observe(problem, state, subgraphs, outcomes);
+        self.fallback.observe(problem, state, subgraphs, outcomes);
     }
 }
 

@@ -41,6 +41,6 @@ pub use state::{Problem, Tour, TourId, WorkingSolution};
 pub use stop::{Halt, Stop};
 pub use strategy::{
     AcceptContext, Acceptance, InitialSolution, Keep, Recreate, ScoreContext, Scorer, Selection,
-    Selector, SolverRng, StrategyError, SubGraphBuilder,
+    Selector, SgOutcome, SolverRng, StrategyError, SubGraphBuilder,
 };
 pub use subgraph::{SubGraph, SubProblem};

@@ -88,6 +88,29 @@ pub trait Scorer: Send {
         context: ScoreContext,
         rng: &mut SolverRng,
     ) -> Result<Vec<f64>, StrategyError>;
+
+    /// Called once the SGs chosen from the last call's scores were recreated, with what each
+    /// recreation gained, before the candidate is accepted or rejected; `state` and
+    /// `subgraphs` are those of that call. The default ignores it; a scorer that remembers
+    /// where the sub-solver was sent, or learns from its own run, keeps it.
+    fn observe(
+        &mut self,
+        _problem: &Problem,
+        _state: &WorkingSolution,
+        _subgraphs: &[SubGraph],
+        _outcomes: &[SgOutcome],
+    ) {
+    }
+}
+
+/// What one recreated SG gave (see [`Scorer::observe`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SgOutcome {
+    /// Its index in the SG list of the call.
+    pub subgraph: usize,
+    /// Its cost before less its cost after the recreation (negative when the recreation is
+    /// dearer).
+    pub gain: f64,
 }
 
 /// Which recreated SGs go into the candidate solution.
@@ -237,6 +260,13 @@ forward!(Scorer {
         context: ScoreContext,
         rng: &mut SolverRng
     ) -> Result<Vec<f64>, StrategyError>;
+    fn observe(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        outcomes: &[SgOutcome]
+    ) -> ();
 });
 forward!(Selector {
     fn select(

@@ -323,6 +323,71 @@ fn a_borrowed_strategy_keeps_its_state_for_the_caller() {
 }
 
 #[test]
+fn the_scorer_observes_what_each_chosen_sg_gained() {
+    /// Random scores; records the top-scored SGs it expects chosen and what it is told.
+    #[derive(Default)]
+    struct Watching {
+        expected: Vec<usize>,
+        calls: u64,
+        outcomes: u64,
+        before: f64,
+        gains: f64,
+    }
+    impl Scorer for Watching {
+        fn name(&self) -> &str {
+            "watching"
+        }
+        fn score(
+            &mut self,
+            _: &Problem,
+            s: &WorkingSolution,
+            sgs: &[SubGraph],
+            _: ScoreContext,
+            _: &mut SolverRng,
+        ) -> Result<Vec<f64>, StrategyError> {
+            // Distinct scores, highest first: Disjoint takes the first SGs in order.
+            self.expected = (0..sgs.len().min(2)).collect();
+            self.before = s.cost();
+            Ok((0..sgs.len()).map(|i| -(i as f64)).collect())
+        }
+        fn observe(
+            &mut self,
+            _: &Problem,
+            s: &WorkingSolution,
+            sgs: &[SubGraph],
+            outcomes: &[SgOutcome],
+        ) {
+            assert_eq!(
+                s.cost(),
+                self.before,
+                "observed before the candidate is applied"
+            );
+            let chosen: Vec<usize> = outcomes.iter().map(|o| o.subgraph).collect();
+            assert_eq!(chosen, self.expected);
+            assert!(outcomes.iter().all(|o| o.subgraph < sgs.len()));
+            self.calls += 1;
+            self.outcomes += outcomes.len() as u64;
+            self.gains += outcomes.iter().map(|o| o.gain.max(0.0)).sum::<f64>();
+        }
+    }
+    let problem = Problem::new(random_instance(60, 2));
+    let mut watching = Watching::default();
+    let result = engine(
+        &problem,
+        Box::new(Disjoint::new(nrr_core::select::DisjointParams { max: 2 }).unwrap()),
+    )
+    .with_scorer(&mut watching)
+    .with_stop(Stop::Iterations(20))
+    .run()
+    .unwrap();
+    assert_eq!(watching.calls, result.stats.iterations);
+    assert_eq!(watching.outcomes, result.stats.subgraphs_recreated);
+    // The improving recreations are applied (AlwaysAccept): the run gained at most their sum.
+    assert!(result.cost < result.initial_cost);
+    assert!(result.initial_cost - result.cost <= watching.gains + 1e-6);
+}
+
+#[test]
 fn broken_strategies_are_reported_not_trusted() {
     struct Overlapping;
     impl Selector for Overlapping {

@@ -21,9 +21,11 @@ pub mod savings;
 pub mod scoring;
 pub mod subgraphs;
 pub mod sweep;
+pub mod trials;
 pub use savings::{RadialWeights, Savings, SavingsParams, SavingsStarts};
 pub use scoring::{PotentialParams, PotentialScorer, RandomScorer, SgSignals};
 pub use subgraphs::{
     AddNn, AddNnParams, AddNnRule, SweepSgParams, SweepSubGraphs, TourKnn, TourKnnParams,
 };
 pub use sweep::{Sweep, SweepDirection, SweepParams};
+pub use trials::{RecencyScorer, TRIAL_FEATURES, TrialFeatures};

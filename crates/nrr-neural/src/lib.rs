@@ -8,7 +8,9 @@
 //!   rollouts, optionally on its 8 symmetric copies, and the cheapest rollout under the real
 //!   metric replaces the sub-graph's tours when it is cheaper;
 //! - [`NsfScorer`] implements [`nrr_core::Scorer`] with a trained neural scoring function
-//!   ([`nsf`]: node encoder once per instance, SG head per iteration).
+//!   ([`nsf`]: node encoder once per instance, SG head per iteration);
+//! - [`DelegateScorer`] implements [`nrr_core::Scorer`] with a trained regressor of an SG's
+//!   gain from where the sub-solver was sent before ([`delegate`]).
 //!
 //! The paper's `nrr` configuration around them is a preset of `nrr-config`.
 //!
@@ -26,6 +28,7 @@
 #![deny(missing_docs)]
 
 mod backend;
+pub mod delegate;
 mod error;
 mod model;
 pub mod nsf;
@@ -33,6 +36,7 @@ mod recreate;
 mod rollout;
 
 pub use backend::{Backend, BackendKind, ORT_DYLIB_ENV};
+pub use delegate::{DelegateModel, DelegateParams, DelegateScorer};
 pub use error::{NeuralError, Result};
 pub use model::{
     DECODER_INPUTS, DECODER_OUTPUTS, ENCODER_INPUTS, ENCODER_OUTPUTS, ModelInfo, PomoModel,

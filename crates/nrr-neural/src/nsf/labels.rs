@@ -221,4 +221,14 @@ impl Scorer for LabellingScorer<'_> {
         }
         Ok(scores)
     }
+
+    fn observe(
+        &mut self,
+        problem: &Problem,
+        state: &WorkingSolution,
+        subgraphs: &[SubGraph],
+        outcomes: &[nrr_core::SgOutcome],
+    ) {
+        self.inner.observe(problem, state, subgraphs, outcomes);
+    }
 }

@@ -1,0 +1,26 @@
+#!/bin/bash
+# one.sh NRR INSTANCE SCORER SEED BUDGET OUTDIR : one `nrr solve --method nrr-heuristic` run,
+# its JSON line appended to OUTDIR/runs.jsonl. INSTANCE: a Belgium or Italy name, or
+# gen200k (`nrr generate --dist mixed --n 200000 --count 1 --seed 7`, made in $GEN, default
+# /tmp/nrr-gen, if missing). SCORER: random | potential | recency | delegate (the shipped
+# models/delegate-sisr) | delegate-NAME (docs/results/delegate/models/delegate-NAME, a model
+# tried on the way), either with `+xW` for exploration W. Threads: $THREADS (default 1).
+# Run from the repository root.
+nrr=$1; inst=$2; scorer=$3; seed=$4; budget=$5; out=$6
+D=../shared/data; GEN=${GEN:-/tmp/nrr-gen}
+case $inst in
+  gen200k) f=$GEN/mixed_n200000_s7_000.vrp
+    [ -f "$f" ] || "$nrr" generate --dist mixed --n 200000 --count 1 --seed 7 --out "$GEN" >&2 ;;
+  Valle-D-Aosta|Molise) f=$D/italy/$inst.vrp ;;
+  *) f=$D/cvrplib/Belgium/$inst.vrp ;;
+esac
+name=${scorer%+x*}
+case $name in
+  delegate) SC=(--scorer delegate) ;;
+  delegate-*) SC=(--scorer delegate --nsf-model "docs/results/delegate/models/$name") ;;
+  *) SC=(--scorer "$name") ;;
+esac
+[ "$name" != "$scorer" ] && SC+=(--nsf-exploration "${scorer#*+x}")
+line=$(RAYON_NUM_THREADS=${THREADS:-1} "$nrr" solve "$f" --method nrr-heuristic "${SC[@]}" \
+  --seed "$seed" --time "$budget" --json 2>/dev/null)
+echo "{\"scorer\":\"$scorer\",\"threads\":${THREADS:-1},\"budget\":$budget,\"run\":$line}" >> "$out/runs.jsonl"
