@@ -6,7 +6,8 @@
 //! - `models/delegate-sisr.json`: feature names, training facts, validation metrics and the
 //!   tensor interface;
 //! - `models/delegate-sisr.onnx`: `sg_feat f32 [sgs, 15]` (raw; the graph standardises them)
-//!   → `score f32 [sgs]` (predicted gain per mille of the SG's cost).
+//!   → `score f32 [sgs]` (predicted `ln(1 + g)`, g the gain per customer recreated in per
+//!   mille of the solution's cost per customer).
 
 use crate::backend::{Backend, environment};
 use crate::error::{NeuralError, Result};
