@@ -46,10 +46,10 @@ fn scorer_flags_that_do_not_apply_are_errors() {
         (&["--method", "savings", "--scorer", "nsf"], "loop methods"),
         (
             &["--scorer", "potential", "--nsf-model", "x"],
-            "nsf scorer only",
+            "nsf and delegate scorer only",
         ),
-        (&["--nsf-model", "x"], "nsf scorer only"),
-        (&["--nsf-exploration", "1"], "nsf scorer only"),
+        (&["--nsf-model", "x"], "nsf and delegate scorer only"),
+        (&["--nsf-exploration", "1"], "nsf and delegate scorer only"),
         (&["--scorer", "best"], "unknown variant `best`"),
     ];
     for (args, want) in cases {
@@ -106,7 +106,10 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
     )
     .unwrap();
     for (flags, message) in [
-        (&["--nsf-model", "nsf-sisr"][..], "nsf scorer only"),
+        (
+            &["--nsf-model", "nsf-sisr"][..],
+            "nsf and delegate scorer only",
+        ),
         (&["--model", "pomo-n50"][..], "pomo recreate only"),
         (
             &["--backend", "tract"][..],
