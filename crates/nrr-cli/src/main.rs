@@ -6,6 +6,7 @@ mod bench;
 mod config;
 mod generate;
 mod models;
+mod npz_out;
 mod plot;
 mod run_spec;
 mod sg_data;

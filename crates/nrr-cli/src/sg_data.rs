@@ -7,10 +7,10 @@
 //! the improvement achieved. One `.npz` per instance (format in `training/README.md`); an
 //! instance whose file exists is skipped, so a killed run resumes.
 
+use crate::npz_out;
 use crate::run_spec::{ConfigArgs, RunSpec, StopRule};
 use anyhow::{Context, bail};
 use ndarray::{Array1, ArrayView1, ArrayView2};
-use ndarray_npy::NpzWriter;
 use nrr_config::SearchConfig;
 use nrr_core::{Problem, Scorer};
 use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
@@ -96,20 +96,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let spec = RunSpec::resolve(&args.config, stop, args.seed)?;
     let (search, codes) = labelled_loop(&spec)?;
     let resources = &spec.resources;
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
-    nrr_data::check_writable(&args.out.join("probe.npz"))
-        .with_context(|| format!("the output folder {} cannot be written", args.out.display()))?;
+    npz_out::prepare(&args.out)?;
     for path in &args.instances {
-        let stem = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .with_context(|| format!("{} has no file name", path.display()))?;
-        let target = args.out.join(format!("{stem}.npz"));
-        if target.exists() {
-            eprintln!("{stem}: {} exists, skipped", target.display());
+        let Some((stem, target)) = npz_out::target(&args.out, path)? else {
             continue;
-        }
+        };
         let started = Instant::now();
         let instance = nrr_data::read_vrp(path)?;
         let problem = Problem::new(instance);
@@ -161,9 +152,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Writes the arrays of one instance into `target` (through a temporary file, so that a
-/// killed run leaves no partial file under the final name); `run_codes` (seed, scorer,
-/// recreate) end `meta`.
+/// Writes the arrays of one instance into `target` ([`npz_out::write`]); `run_codes` (seed,
+/// scorer, recreate) end `meta`.
 fn write_npz(
     target: &Path,
     problem: &Problem,
@@ -171,58 +161,47 @@ fn write_npz(
     data: &LabelledSgs,
     run_codes: [i64; 3],
 ) -> anyhow::Result<()> {
-    let dir = target.parent().unwrap_or(Path::new("."));
-    let tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("cannot create a file in {}", dir.display()))?;
-    let file = tmp.reopen()?;
-    let mut npz = NpzWriter::new(std::io::BufWriter::new(file));
     let sgs = data.len();
-    let err = |e: ndarray_npy::WriteNpzError| anyhow::anyhow!("writing {}: {e}", target.display());
     // Views of the vectors: nothing is copied before it is written.
     fn matrix(rows: usize, cols: usize, v: &[f32]) -> ArrayView2<'_, f32> {
         ArrayView2::from_shape((rows, cols), v).expect("consistent lengths")
     }
-    npz.add_array(
-        "node_feat",
-        &matrix(graph.nodes, NODE_FEATURES.len(), &graph.features),
-    )
-    .map_err(err)?;
-    npz.add_array(
-        "knn",
-        &ArrayView2::from_shape((graph.nodes, graph.k), &graph.knn[..]).expect("k per node"),
-    )
-    .map_err(err)?;
-    npz.add_array("sg_feat", &matrix(sgs, SG_FEATURES.len(), &data.features))
-        .map_err(err)?;
-    let ints: [(&str, &[i64]); 4] = [
-        ("group", &data.group),
-        ("iteration", &data.iteration),
-        ("members", &data.members),
-        ("offsets", &data.offsets),
-    ];
-    for (name, v) in ints {
-        npz.add_array(name, &ArrayView1::from(v)).map_err(err)?;
-    }
-    let floats: [(&str, &[f64]); 4] = [
-        ("gain", &data.gain),
-        ("cost_per_customer", &data.cost_per_customer),
-        ("sg_cost", &data.sg_cost),
-        ("inner_score", &data.inner_score),
-    ];
-    for (name, v) in floats {
-        npz.add_array(name, &ArrayView1::from(v)).map_err(err)?;
-    }
-    let inst = problem.instance();
-    let meta = Array1::from(vec![
-        inst.num_customers() as i64,
-        i64::from(inst.capacity()),
-        run_codes[0],
-        run_codes[1],
-        run_codes[2],
-    ]);
-    npz.add_array("meta", &meta).map_err(err)?;
-    npz.finish().map_err(err)?;
-    tmp.persist(target)
-        .with_context(|| format!("cannot write {}", target.display()))?;
-    Ok(())
+    npz_out::write(target, |npz| {
+        npz.add_array(
+            "node_feat",
+            &matrix(graph.nodes, NODE_FEATURES.len(), &graph.features),
+        )?;
+        npz.add_array(
+            "knn",
+            &ArrayView2::from_shape((graph.nodes, graph.k), &graph.knn[..]).expect("k per node"),
+        )?;
+        npz.add_array("sg_feat", &matrix(sgs, SG_FEATURES.len(), &data.features))?;
+        let ints: [(&str, &[i64]); 4] = [
+            ("group", &data.group),
+            ("iteration", &data.iteration),
+            ("members", &data.members),
+            ("offsets", &data.offsets),
+        ];
+        for (name, v) in ints {
+            npz.add_array(name, &ArrayView1::from(v))?;
+        }
+        let floats: [(&str, &[f64]); 4] = [
+            ("gain", &data.gain),
+            ("cost_per_customer", &data.cost_per_customer),
+            ("sg_cost", &data.sg_cost),
+            ("inner_score", &data.inner_score),
+        ];
+        for (name, v) in floats {
+            npz.add_array(name, &ArrayView1::from(v))?;
+        }
+        let inst = problem.instance();
+        let meta = Array1::from(vec![
+            inst.num_customers() as i64,
+            i64::from(inst.capacity()),
+            run_codes[0],
+            run_codes[1],
+            run_codes[2],
+        ]);
+        npz.add_array("meta", &meta)
+    })
 }

@@ -9,10 +9,10 @@
 //! One `.npz` per instance (format in `training/README.md`); an instance whose file exists is
 //! skipped, so a killed run resumes.
 
+use crate::npz_out;
 use crate::run_spec::{ConfigArgs, RunSpec, StopRule};
 use anyhow::{Context, bail};
 use ndarray::{Array1, ArrayView1, ArrayView2};
-use ndarray_npy::NpzWriter;
 use nrr_core::{
     Problem, ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError, SubGraph, WorkingSolution,
 };
@@ -132,20 +132,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             spec.name
         );
     };
-    std::fs::create_dir_all(&args.out)
-        .with_context(|| format!("cannot create the output folder {}", args.out.display()))?;
-    nrr_data::check_writable(&args.out.join("probe.npz"))
-        .with_context(|| format!("the output folder {} cannot be written", args.out.display()))?;
+    npz_out::prepare(&args.out)?;
     for path in &args.instances {
-        let stem = path
-            .file_stem()
-            .and_then(|s| s.to_str())
-            .with_context(|| format!("{} has no file name", path.display()))?;
-        let target = args.out.join(format!("{stem}.npz"));
-        if target.exists() {
-            eprintln!("{stem}: {} exists, skipped", target.display());
+        let Some((stem, target)) = npz_out::target(&args.out, path)? else {
             continue;
-        }
+        };
         let started = Instant::now();
         let problem = Problem::new(nrr_data::read_vrp(path)?);
         let inner = search
@@ -184,40 +175,32 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-/// Writes the records of one instance into `target` (through a temporary file, so that a
-/// killed run leaves no partial file under the final name).
+/// Writes the records of one instance into `target` ([`npz_out::write`]).
 fn write_npz(target: &Path, problem: &Problem, d: &Records, seed: u64) -> anyhow::Result<()> {
-    let dir = target.parent().unwrap_or(Path::new("."));
-    let tmp = tempfile::NamedTempFile::new_in(dir)
-        .with_context(|| format!("cannot create a file in {}", dir.display()))?;
-    let mut npz = NpzWriter::new(std::io::BufWriter::new(tmp.reopen()?));
-    let err = |e: ndarray_npy::WriteNpzError| anyhow::anyhow!("writing {}: {e}", target.display());
     let rows = d.gain.len();
     let feat = ArrayView2::from_shape((rows, TRIAL_FEATURES.len()), &d.features[..])
         .expect("one row per record");
-    npz.add_array("sg_feat", &feat).map_err(err)?;
-    let ints: [(&str, &[i64]); 4] = [
-        ("customers", &d.customers),
-        ("group", &d.group),
-        ("iteration", &d.iteration),
-        ("candidates", &d.candidates),
-    ];
-    for (name, v) in ints {
-        npz.add_array(name, &ArrayView1::from(v)).map_err(err)?;
-    }
-    let floats: [(&str, &[f64]); 2] = [("gain", &d.gain), ("sg_cost", &d.sg_cost)];
-    for (name, v) in floats {
-        npz.add_array(name, &ArrayView1::from(v)).map_err(err)?;
-    }
-    let inst = problem.instance();
-    let meta = Array1::from(vec![
-        inst.num_customers() as i64,
-        i64::from(inst.capacity()),
-        seed as i64,
-    ]);
-    npz.add_array("meta", &meta).map_err(err)?;
-    npz.finish().map_err(err)?;
-    tmp.persist(target)
-        .with_context(|| format!("cannot write {}", target.display()))?;
-    Ok(())
+    npz_out::write(target, |npz| {
+        npz.add_array("sg_feat", &feat)?;
+        let ints: [(&str, &[i64]); 4] = [
+            ("customers", &d.customers),
+            ("group", &d.group),
+            ("iteration", &d.iteration),
+            ("candidates", &d.candidates),
+        ];
+        for (name, v) in ints {
+            npz.add_array(name, &ArrayView1::from(v))?;
+        }
+        let floats: [(&str, &[f64]); 2] = [("gain", &d.gain), ("sg_cost", &d.sg_cost)];
+        for (name, v) in floats {
+            npz.add_array(name, &ArrayView1::from(v))?;
+        }
+        let inst = problem.instance();
+        let meta = Array1::from(vec![
+            inst.num_customers() as i64,
+            i64::from(inst.capacity()),
+            seed as i64,
+        ]);
+        npz.add_array("meta", &meta)
+    })
 }

@@ -21,7 +21,6 @@ use nrr_core::{
 use nrr_heuristics::{TRIAL_FEATURES, TrialFeatures};
 use ort::session::Session;
 use ort::value::TensorRef;
-use rand::Rng;
 use serde::{Deserialize, Serialize};
 use std::path::Path;
 use std::time::{Duration, Instant};
@@ -261,14 +260,7 @@ impl Scorer for DelegateScorer {
             ))
             .into());
         }
-        if self.exploration > 0.0 {
-            let n = scores.len() as f64;
-            let mean = scores.iter().sum::<f64>() / n;
-            let std = (scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n).sqrt();
-            for s in &mut scores {
-                *s += self.exploration * std * rng.random::<f64>();
-            }
-        }
+        crate::nsf::explore(&mut scores, self.exploration, rng);
         Ok(scores)
     }
 

@@ -14,4 +14,5 @@ mod model;
 mod scorer;
 
 pub use model::{NSF_ENCODER_INPUTS, NSF_HEAD_INPUTS, NsfInfo, NsfModel};
+pub(crate) use scorer::explore;
 pub use scorer::{NsfParams, NsfScorer, NsfStats};

@@ -220,15 +220,22 @@ impl Scorer for NsfScorer {
             return Ok(Vec::new());
         }
         let mut scores = self.try_score(problem, state, subgraphs, context)?;
-        if self.exploration > 0.0 {
-            let n = scores.len() as f64;
-            let mean = scores.iter().sum::<f64>() / n;
-            let var = scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n;
-            let amplitude = self.exploration * var.sqrt();
-            for s in &mut scores {
-                *s += amplitude * rng.random::<f64>();
-            }
-        }
+        explore(&mut scores, self.exploration, rng);
         Ok(scores)
+    }
+}
+
+/// Adds `weight · σ · U[0, 1)` to every score (σ their standard deviation), drawn from the
+/// run's stream; nothing, and no draw, at weight 0. The exploration of both learned scorers.
+pub(crate) fn explore(scores: &mut [f64], weight: f64, rng: &mut SolverRng) {
+    if weight <= 0.0 || scores.is_empty() {
+        return;
+    }
+    let n = scores.len() as f64;
+    let mean = scores.iter().sum::<f64>() / n;
+    let var = scores.iter().map(|s| (s - mean).powi(2)).sum::<f64>() / n;
+    let amplitude = weight * var.sqrt();
+    for s in scores {
+        *s += amplitude * rng.random::<f64>();
     }
 }
