@@ -1,4 +1,4 @@
-//! The POMO and NSF model metadata parsers on arbitrary bytes: an info or an error naming the
+//! The POMO, NSF and delegate model metadata parsers on arbitrary bytes: an info or an error naming the
 //! file, never a panic.
 #![no_main]
 
@@ -18,5 +18,9 @@ fuzz_target!(|data: &[u8]| {
     }
     if let Err(e) = nrr_neural::ModelInfo::from_json(text, path) {
         assert!(e.to_string().contains("fuzz.json"), "{e}");
+    }
+    match nrr_neural::delegate::DelegateInfo::from_json(text, path) {
+        Ok(info) => assert!(info.val_spearman.is_none_or(|s| s.is_finite())),
+        Err(e) => assert!(e.to_string().contains("fuzz.json"), "{e}"),
     }
 });

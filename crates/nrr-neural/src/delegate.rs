@@ -14,6 +14,7 @@ use crate::error::{NeuralError, Result};
 use crate::model::{
     RawGraph, check_session, graph_paths, metadata_path, open_session, parse_json, read_text,
 };
+use crate::online::{OnlineCorrection, delegate_target};
 use nrr_core::params::{Check, ParamError, Params};
 use nrr_core::{
     Problem, ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError, SubGraph, WorkingSolution,
@@ -170,6 +171,11 @@ pub struct DelegateParams {
     /// Random exploration, >= 0 (default 0): `W · σ · U[0, 1)` is added to every score, σ the
     /// standard deviation of the call's scores, drawn from the run's random stream.
     pub exploration: f64,
+    /// Memory in engine calls of a per-run correction of the model's scores from the gains
+    /// the run observes ([`OnlineCorrection`]); 0 (the default) for none, else at least 2.
+    /// The correction learns the error against the shipped model's target
+    /// ([`delegate_target`]).
+    pub online_memory: f64,
 }
 
 impl Default for DelegateParams {
@@ -177,6 +183,7 @@ impl Default for DelegateParams {
         Self {
             model: "delegate-sisr".into(),
             exploration: 0.0,
+            online_memory: 0.0,
         }
     }
 }
@@ -186,7 +193,13 @@ impl Params for DelegateParams {
         if self.model.is_empty() {
             return Err(c.fail("model", "must name a model"));
         }
-        c.non_negative("exploration", self.exploration)
+        c.non_negative("exploration", self.exploration)?;
+        if self.online_memory != 0.0
+            && !(self.online_memory >= 2.0 && self.online_memory.is_finite())
+        {
+            return Err(c.fail("online_memory", "must be 0 (off) or a finite number >= 2"));
+        }
+        Ok(())
     }
 }
 
@@ -199,6 +212,10 @@ pub struct DelegateScorer {
     model: DelegateModel,
     features: TrialFeatures,
     exploration: f64,
+    online: Option<OnlineCorrection>,
+    /// The last call's feature rows and model scores (before correction), for `observe`.
+    last_rows: Vec<f32>,
+    last_scores: Vec<f64>,
     time: Duration,
 }
 
@@ -223,6 +240,10 @@ impl DelegateScorer {
             model,
             features: TrialFeatures::new(),
             exploration: params.exploration,
+            online: (params.online_memory > 0.0)
+                .then(|| OnlineCorrection::new(params.online_memory)),
+            last_rows: Vec::new(),
+            last_scores: Vec::new(),
             time: Duration::ZERO,
         })
     }
@@ -252,7 +273,6 @@ impl Scorer for DelegateScorer {
         let t = Instant::now();
         let rows = self.features.features(problem, state, subgraphs, context);
         let predicted = self.model.predict(subgraphs.len(), &rows);
-        self.time += t.elapsed();
         let mut scores: Vec<f64> = predicted?.into_iter().map(f64::from).collect();
         if scores.iter().any(|s| !s.is_finite()) {
             return Err(NeuralError::from(ort::Error::new(
@@ -260,6 +280,12 @@ impl Scorer for DelegateScorer {
             ))
             .into());
         }
+        if let Some(online) = &self.online {
+            self.last_scores.clone_from(&scores);
+            online.correct(&rows, &mut scores);
+            self.last_rows = rows;
+        }
+        self.time += t.elapsed();
         crate::nsf::explore(&mut scores, self.exploration, rng);
         Ok(scores)
     }
@@ -272,5 +298,25 @@ impl Scorer for DelegateScorer {
         outcomes: &[SgOutcome],
     ) {
         self.features.observe(state, subgraphs, outcomes);
+        let Some(online) = &mut self.online else {
+            return;
+        };
+        let t = Instant::now();
+        let width = TRIAL_FEATURES.len();
+        let (rows, scores) = (&self.last_rows, &self.last_scores);
+        online.learn(outcomes.iter().filter_map(|o| {
+            let row = rows.get(o.subgraph * width..(o.subgraph + 1) * width)?;
+            let sg_cost: f64 = subgraphs
+                .get(o.subgraph)?
+                .tours()
+                .iter()
+                .map(|&tour| state.tour(tour).cost())
+                .sum();
+            Some((
+                row,
+                delegate_target(o.gain, sg_cost, row) - scores.get(o.subgraph)?,
+            ))
+        }));
+        self.time += t.elapsed();
     }
 }

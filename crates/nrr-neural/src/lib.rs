@@ -32,6 +32,7 @@ pub mod delegate;
 mod error;
 mod model;
 pub mod nsf;
+pub mod online;
 mod recreate;
 mod rollout;
 

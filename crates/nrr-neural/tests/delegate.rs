@@ -44,9 +44,9 @@ fn tract_delegate_scores_match_scikit_learn() {
     }
 }
 
-fn run(problem: &Problem, seed: u64) -> nrr_core::RunResult {
+fn run(problem: &Problem, seed: u64, params: DelegateParams) -> nrr_core::RunResult {
     let model = DelegateModel::load(prefix(), &Backend::Tract).unwrap();
-    let scorer = DelegateScorer::new(model, DelegateParams::default()).unwrap();
+    let scorer = DelegateScorer::new(model, params).unwrap();
     let sgs = AdjacencySubGraphs::new(AdjacencyParams {
         min_tours: 3,
         ..AdjacencyParams::default()
@@ -69,11 +69,41 @@ fn run(problem: &Problem, seed: u64) -> nrr_core::RunResult {
 fn a_run_driven_by_the_delegate_is_feasible_and_reproducible() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../data/X-n101-k25.vrp");
     let problem = Problem::new(nrr_data::read_vrp(&path).unwrap());
-    let a = run(&problem, 4);
-    a.solution.validate(problem.instance()).unwrap();
-    assert_eq!(a.cost, a.solution.cost(problem.instance()));
-    assert!(a.cost < a.initial_cost);
-    assert_eq!(run(&problem, 4).solution, a.solution);
+    for params in [
+        DelegateParams::default(),
+        DelegateParams {
+            online_memory: 4.0,
+            ..DelegateParams::default()
+        },
+    ] {
+        let a = run(&problem, 4, params.clone());
+        a.solution.validate(problem.instance()).unwrap();
+        assert_eq!(a.cost, a.solution.cost(problem.instance()));
+        assert!(a.cost < a.initial_cost);
+        assert_eq!(run(&problem, 4, params).solution, a.solution);
+    }
+}
+
+#[test]
+fn the_online_memory_is_off_or_at_least_two_calls() {
+    for (memory, ok) in [
+        (0.0, true),
+        (2.0, true),
+        (50.0, true),
+        (1.5, false),
+        (-1.0, false),
+    ] {
+        let model = DelegateModel::load(prefix(), &Backend::Tract).unwrap();
+        let params = DelegateParams {
+            online_memory: memory,
+            ..DelegateParams::default()
+        };
+        let made = DelegateScorer::new(model, params);
+        assert_eq!(made.is_ok(), ok, "online_memory {memory}");
+        if let Err(e) = made {
+            assert!(e.to_string().contains("online_memory"), "{e}");
+        }
+    }
 }
 
 #[test]

@@ -4,7 +4,9 @@
 # gen200k (`nrr generate --dist mixed --n 200000 --count 1 --seed 7`, made in $GEN, default
 # /tmp/nrr-gen, if missing). SCORER: random | potential | recency | delegate (the shipped
 # models/delegate-sisr) | delegate-NAME (docs/results/delegate/models/delegate-NAME, a model
-# tried on the way), either with `+xW` for exploration W. Threads: $THREADS (default 1).
+# tried on the way), either with `+xW` for exploration W and/or `+oM` for the online
+# correction with a memory of M calls (`search.scorer.online_memory`); any scorer with `+sK`
+# to recreate K SGs a call (`search.selector.max`, preset 16). Threads: $THREADS (default 1).
 # Run from the repository root.
 nrr=$1; inst=$2; scorer=$3; seed=$4; budget=$5; out=$6
 D=../shared/data; GEN=${GEN:-/tmp/nrr-gen}
@@ -14,13 +16,20 @@ case $inst in
   Valle-D-Aosta|Molise) f=$D/italy/$inst.vrp ;;
   *) f=$D/cvrplib/Belgium/$inst.vrp ;;
 esac
-name=${scorer%+x*}
+name=${scorer%%+*}
 case $name in
   delegate) SC=(--scorer delegate) ;;
   delegate-*) SC=(--scorer delegate --nsf-model "docs/results/delegate/models/$name") ;;
   *) SC=(--scorer "$name") ;;
 esac
-[ "$name" != "$scorer" ] && SC+=(--nsf-exploration "${scorer#*+x}")
+IFS=+ read -ra opts <<< "${scorer#"$name"}"
+for o in "${opts[@]}"; do
+  case $o in
+    x*) SC+=(--nsf-exploration "${o#x}") ;;
+    o*) SC+=(--set "search.scorer.online_memory=${o#o}") ;;
+    s*) SC+=(--set "search.selector.max=${o#s}") ;;
+  esac
+done
 line=$(RAYON_NUM_THREADS=${THREADS:-1} "$nrr" solve "$f" --method nrr-heuristic "${SC[@]}" \
   --seed "$seed" --time "$budget" --json 2>/dev/null)
 echo "{\"scorer\":\"$scorer\",\"threads\":${THREADS:-1},\"budget\":$budget,\"run\":$line}" >> "$out/runs.jsonl"
