@@ -2,7 +2,8 @@
 //! existing file skipped (so a killed run resumes), each written through a temporary file.
 
 use anyhow::Context;
-use ndarray_npy::{NpzWriter, WriteNpzError};
+use ndarray::ArrayView1;
+use ndarray_npy::{NpzWriter, WritableElement, WriteNpzError};
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
@@ -28,6 +29,17 @@ pub fn target(out: &Path, instance: &Path) -> anyhow::Result<Option<(String, Pat
         return Ok(None);
     }
     Ok(Some((stem.to_string(), target)))
+}
+
+/// Adds each named vector as a one-dimensional array.
+pub fn add_columns<'a, T: WritableElement + 'a, const N: usize>(
+    npz: &mut NpzWriter<BufWriter<File>>,
+    columns: [(&str, &'a [T]); N],
+) -> Result<(), WriteNpzError> {
+    for (name, v) in columns {
+        npz.add_array(name, &ArrayView1::from(v))?;
+    }
+    Ok(())
 }
 
 /// Writes the arrays `fill` adds into `target`, through a temporary file in its folder, so

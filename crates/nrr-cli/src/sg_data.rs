@@ -10,7 +10,7 @@
 use crate::npz_out;
 use crate::run_spec::{ConfigArgs, RunSpec, StopRule};
 use anyhow::{Context, bail};
-use ndarray::{Array1, ArrayView1, ArrayView2};
+use ndarray::{Array1, ArrayView2};
 use nrr_config::SearchConfig;
 use nrr_core::{Problem, Scorer};
 use nrr_neural::nsf::features::{NODE_FEATURES, NodeGraph, SG_FEATURES};
@@ -176,24 +176,24 @@ fn write_npz(
             &ArrayView2::from_shape((graph.nodes, graph.k), &graph.knn[..]).expect("k per node"),
         )?;
         npz.add_array("sg_feat", &matrix(sgs, SG_FEATURES.len(), &data.features))?;
-        let ints: [(&str, &[i64]); 4] = [
-            ("group", &data.group),
-            ("iteration", &data.iteration),
-            ("members", &data.members),
-            ("offsets", &data.offsets),
-        ];
-        for (name, v) in ints {
-            npz.add_array(name, &ArrayView1::from(v))?;
-        }
-        let floats: [(&str, &[f64]); 4] = [
-            ("gain", &data.gain),
-            ("cost_per_customer", &data.cost_per_customer),
-            ("sg_cost", &data.sg_cost),
-            ("inner_score", &data.inner_score),
-        ];
-        for (name, v) in floats {
-            npz.add_array(name, &ArrayView1::from(v))?;
-        }
+        npz_out::add_columns(
+            npz,
+            [
+                ("group", &data.group),
+                ("iteration", &data.iteration),
+                ("members", &data.members),
+                ("offsets", &data.offsets),
+            ],
+        )?;
+        npz_out::add_columns(
+            npz,
+            [
+                ("gain", &data.gain),
+                ("cost_per_customer", &data.cost_per_customer),
+                ("sg_cost", &data.sg_cost),
+                ("inner_score", &data.inner_score),
+            ],
+        )?;
         let inst = problem.instance();
         let meta = Array1::from(vec![
             inst.num_customers() as i64,

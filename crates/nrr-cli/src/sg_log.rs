@@ -12,7 +12,7 @@
 use crate::npz_out;
 use crate::run_spec::{ConfigArgs, RunSpec, StopRule};
 use anyhow::{Context, bail};
-use ndarray::{Array1, ArrayView1, ArrayView2};
+use ndarray::{Array1, ArrayView2};
 use nrr_core::{
     Problem, ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError, SubGraph, WorkingSolution,
 };
@@ -103,8 +103,7 @@ impl Scorer for Recorder<'_> {
             let g = &subgraphs[o.subgraph];
             d.features.extend_from_slice(row);
             d.gain.push(o.gain);
-            d.sg_cost
-                .push(g.tours().iter().map(|&t| state.tour(t).cost()).sum());
+            d.sg_cost.push(g.cost(state));
             d.customers.push(g.num_customers() as i64);
             d.group.push(d.groups);
             d.iteration.push(self.iteration as i64);
@@ -182,19 +181,16 @@ fn write_npz(target: &Path, problem: &Problem, d: &Records, seed: u64) -> anyhow
         .expect("one row per record");
     npz_out::write(target, |npz| {
         npz.add_array("sg_feat", &feat)?;
-        let ints: [(&str, &[i64]); 4] = [
-            ("customers", &d.customers),
-            ("group", &d.group),
-            ("iteration", &d.iteration),
-            ("candidates", &d.candidates),
-        ];
-        for (name, v) in ints {
-            npz.add_array(name, &ArrayView1::from(v))?;
-        }
-        let floats: [(&str, &[f64]); 2] = [("gain", &d.gain), ("sg_cost", &d.sg_cost)];
-        for (name, v) in floats {
-            npz.add_array(name, &ArrayView1::from(v))?;
-        }
+        npz_out::add_columns(
+            npz,
+            [
+                ("customers", &d.customers),
+                ("group", &d.group),
+                ("iteration", &d.iteration),
+                ("candidates", &d.candidates),
+            ],
+        )?;
+        npz_out::add_columns(npz, [("gain", &d.gain), ("sg_cost", &d.sg_cost)])?;
         let inst = problem.instance();
         let meta = Array1::from(vec![
             inst.num_customers() as i64,

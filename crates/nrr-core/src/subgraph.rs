@@ -39,6 +39,12 @@ impl SubGraph {
         self.num_customers
     }
 
+    /// Its cost in `state` (the sum of its tours' costs; `state` must be the solution it was
+    /// cut from).
+    pub fn cost(&self, state: &WorkingSolution) -> f64 {
+        self.tours.iter().map(|&t| state.tour(t).cost()).sum()
+    }
+
     /// A key identifying this set of tour sequences across iterations (tour ids change, keys
     /// do not): used for score caching and the tabu list.
     pub fn key(&self) -> u64 {

@@ -306,12 +306,7 @@ impl Scorer for DelegateScorer {
         let (rows, scores) = (&self.last_rows, &self.last_scores);
         online.learn(outcomes.iter().filter_map(|o| {
             let row = rows.get(o.subgraph * width..(o.subgraph + 1) * width)?;
-            let sg_cost: f64 = subgraphs
-                .get(o.subgraph)?
-                .tours()
-                .iter()
-                .map(|&tour| state.tour(tour).cost())
-                .sum();
+            let sg_cost = subgraphs.get(o.subgraph)?.cost(state);
             Some((
                 row,
                 delegate_target(o.gain, sg_cost, row) - scores.get(o.subgraph)?,
