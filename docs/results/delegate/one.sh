@@ -6,7 +6,8 @@
 # models/delegate-sisr) | delegate-NAME (docs/results/delegate/models/delegate-NAME, a model
 # tried on the way), either with `+xW` for exploration W and/or `+oM` for the online
 # correction with a memory of M calls (`search.scorer.online_memory`); any scorer with `+sK`
-# to recreate K SGs a call (`search.selector.max`, preset 16). Threads: $THREADS (default 1).
+# to recreate K SGs a call (`search.selector.max`, preset 16) and/or `+tT` for SGs of at least
+# T tours (`search.subgraphs.min_tours`, preset 16). Threads: $THREADS (default 1).
 # Run from the repository root.
 nrr=$1; inst=$2; scorer=$3; seed=$4; budget=$5; out=$6
 D=../shared/data; GEN=${GEN:-/tmp/nrr-gen}
@@ -28,6 +29,7 @@ for o in "${opts[@]}"; do
     x*) SC+=(--nsf-exploration "${o#x}") ;;
     o*) SC+=(--set "search.scorer.online_memory=${o#o}") ;;
     s*) SC+=(--set "search.selector.max=${o#s}") ;;
+    t*) SC+=(--set "search.subgraphs.min_tours=${o#t}") ;;
   esac
 done
 line=$(RAYON_NUM_THREADS=${THREADS:-1} "$nrr" solve "$f" --method nrr-heuristic "${SC[@]}" \

@@ -2,13 +2,18 @@
 instances without a BKS) ± half range over seeds, iterations and the scoring share of the run;
 then, per instance, each scorer's mean against random's and whether it is below random by
 more than the larger of the two half ranges ("win"), above by more ("loss") or neither.
-Usage: python3 docs/results/delegate/summary.py docs/results/delegate/runs.jsonl"""
+Usage: python3 docs/results/delegate/summary.py [--base SCORER] FILE...; `--base` compares
+against SCORER (e.g. `random+s8`) instead of random."""
 import collections
 import json
 import statistics as st
 import sys
 
-rows = [json.loads(line) for f in sys.argv[1:] for line in open(f) if line.strip()]
+args = sys.argv[1:]
+base_scorer = "random"
+if args[:1] == ["--base"]:
+    base_scorer, args = args[1], args[2:]
+rows = [json.loads(line) for f in args for line in open(f) if line.strip()]
 runs = collections.defaultdict(dict)  # (instance, threads, budget, scorer) -> seed -> run
 for r in rows:
     run = r["run"]
@@ -37,8 +42,8 @@ for key, by_seed in sorted(runs.items()):
 print()
 verdicts = collections.Counter()
 for (inst, threads, budget, scorer), by_seed in sorted(runs.items()):
-    base = runs.get((inst, threads, budget, "random"))
-    if scorer == "random" or not base or set(base) != set(by_seed):
+    base = runs.get((inst, threads, budget, base_scorer))
+    if scorer == base_scorer or not base or set(base) != set(by_seed):
         continue
     m, h, _ = stats(by_seed)
     mb, hb, _ = stats(base)
@@ -47,7 +52,7 @@ for (inst, threads, budget, scorer), by_seed in sorted(runs.items()):
     verdicts[(scorer, threads, budget, verdict)] += 1
     rel = (m - mb) / mb * 100 if mb > 1000 else m - mb
     unit = "% of cost" if mb > 1000 else "points"
-    print(f"{inst:14s} {threads}t {budget:>4}s {scorer:9s} vs random: {rel:+.3f} {unit} "
+    print(f"{inst:14s} {threads}t {budget:>4}s {scorer:9s} vs {base_scorer}: {rel:+.3f} {unit} "
           f"(spread {spread / mb * 100 if mb > 1000 else spread:.3f}) {verdict}")
 print()
 for k, n in sorted(verdicts.items()):
