@@ -1,19 +1,20 @@
 #!/bin/bash
 # one.sh NRR INSTANCE SCORER SEED BUDGET OUTDIR : one `nrr solve --method nrr-heuristic` run,
 # its JSON line appended to OUTDIR/runs.jsonl. INSTANCE: a Belgium or Italy name, or
-# gen200k (`nrr generate --dist mixed --n 200000 --count 1 --seed 7`, made in $GEN, default
-# /tmp/nrr-gen, if missing). SCORER: random | potential | recency | delegate (the shipped
-# models/delegate-sisr) | delegate-NAME (docs/results/delegate/models/delegate-NAME, a model
-# tried on the way), either with `+xW` for exploration W and/or `+oM` for the online
-# correction with a memory of M calls (`search.scorer.online_memory`); any scorer with `+sK`
-# to recreate K SGs a call (`search.selector.max`, preset 16) and/or `+tT` for SGs of at least
-# T tours (`search.subgraphs.min_tours`, preset 16). Threads: $THREADS (default 1).
+# genNk, e.g. gen200k (`nrr generate --dist mixed --n 200000 --count 1 --seed 7`, made in
+# $GEN, default /tmp/nrr-gen, if missing). SCORER: random | potential | recency | delegate
+# (the shipped models/delegate-sisr) | delegate-NAME (docs/results/delegate/models/
+# delegate-NAME, a model tried on the way), either with `+xW` for exploration W and/or `+oM`
+# for the online correction with a memory of M calls (`search.scorer.online_memory`); any
+# scorer with `+sK` to recreate K SGs a call (`search.selector.max`, preset 16) and/or `+tT`
+# for SGs of at least T tours (`search.subgraphs.min_tours`, preset 16). Threads: $THREADS
+# (default 1).
 # Run from the repository root.
 nrr=$1; inst=$2; scorer=$3; seed=$4; budget=$5; out=$6
 D=../shared/data; GEN=${GEN:-/tmp/nrr-gen}
 case $inst in
-  gen200k) f=$GEN/mixed_n200000_s7_000.vrp
-    [ -f "$f" ] || "$nrr" generate --dist mixed --n 200000 --count 1 --seed 7 --out "$GEN" >&2 ;;
+  gen*k) n=${inst#gen}; n=$((${n%k} * 1000)); f=$GEN/mixed_n${n}_s7_000.vrp
+    [ -f "$f" ] || "$nrr" generate --dist mixed --n $n --count 1 --seed 7 --out "$GEN" >&2 ;;
   Valle-D-Aosta|Molise) f=$D/italy/$inst.vrp ;;
   *) f=$D/cvrplib/Belgium/$inst.vrp ;;
 esac
