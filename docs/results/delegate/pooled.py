@@ -1,6 +1,6 @@
-"""Every run of an (instance, scorer, budget, threads) pooled over the files given, whatever its
-seed (so two batches of seeds 1–3 give six runs a side): mean, standard deviation, and against random the
-difference, its standard error and t = difference / standard error.
+"""Every run of an (instance, scorer, budget, threads) pooled over the files given, whatever
+its seed (so two batches of seeds 1–3 give six runs a side): mean, standard deviation, and
+against random the difference, its standard error and t = difference / standard error.
 Usage: python3 docs/results/delegate/pooled.py FILE...  (session 32: fewer/, explore/ and
 explore2/ runs.jsonl for the W = 3 delegate's two batches; session 33: runs.jsonl and
 explore-filo2/runs.jsonl for FILO2's times)"""
