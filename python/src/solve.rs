@@ -92,7 +92,7 @@ fn resources(
     if !config.uses_models() {
         if backend.is_some() || ort_lib.is_some() {
             return Err(PyValueError::new_err(format!(
-                "backend and ort_lib apply to the learned parts (POMO, NSF) only, which {label} \
+                "backend and ort_lib apply to the learned parts (POMO, NSF, the delegate) only, which {label} \
                  does not use"
             )));
         }

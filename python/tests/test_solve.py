@@ -139,7 +139,7 @@ def test_the_gil_is_released_while_the_engine_runs():
         ({"method": "rr", "config": {"init": {}}}, "give one of method, config"),
         ({"config": {"init": {"construction": {"kind": "magic"}}}}, "magic"),
         ({"method": "savings", "scorer": object()}, "loop methods only"),
-        ({"backend": "tract"}, "apply to the learned parts"),
+        ({"method": "rr", "backend": "tract"}, "apply to the learned parts"),
         ({"threads": 0}, "threads must be at least 1"),
     ],
 )

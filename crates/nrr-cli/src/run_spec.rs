@@ -68,7 +68,7 @@ pub struct ConfigArgs {
     /// rollouts of every sub-graph.
     #[arg(long, value_name = "K")]
     pomo_polish: Option<usize>,
-    /// Inference backend of the learned parts (POMO, NSF): tract (built in) or onnxruntime
+    /// Inference backend of the learned parts (POMO, NSF, the delegate): tract (built in) or onnxruntime
     /// [default: tract]
     #[arg(long)]
     backend: Option<BackendKind>,
@@ -202,7 +202,7 @@ impl RunSpec {
         let neural = config.uses_models();
         if !neural && (args.backend.is_some() || args.ort_lib.is_some()) {
             bail!(
-                "--backend and --ort-lib apply to the learned parts (POMO, NSF) only, which {name} does not use"
+                "--backend and --ort-lib apply to the learned parts (POMO, NSF, the delegate) only, which {name} does not use"
             );
         }
         let resources = crate::models::resources(neural, args.backend, args.ort_lib.as_deref())?;

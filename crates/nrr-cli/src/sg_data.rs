@@ -21,8 +21,9 @@ use std::time::Instant;
 /// Neighbours per node of the kNN graph stored with the data (the paper's K = 25).
 const DATA_K: usize = 25;
 
-/// The scorer kinds of `meta[3]`, by their code: the scorer that chose the labelled run's SGs.
-const SCORER_CODES: [&str; 3] = ["random", "potential", "nsf"];
+/// The scorer kinds of `meta[3]`, by their code: the scorer that chose the labelled run's SGs
+/// (`by-count`: nrr-heuristic's own, random on calls with fewer than its `min_candidates` SGs).
+const SCORER_CODES: [&str; 4] = ["random", "potential", "nsf", "by-count"];
 /// The recreate kinds of `meta[4]`, by their code: the recreate step whose gains are the labels.
 const RECREATE_CODES: [&str; 2] = ["sisr", "pomo"];
 
@@ -32,8 +33,8 @@ pub struct Args {
     /// Instance files (`.vrp`), e.g. made by `nrr generate`; never the evaluation sets.
     #[arg(long, num_args = 1.., required = true)]
     instances: Vec<PathBuf>,
-    /// The run whose SGs are labelled: a loop method whose scorer (random, potential or nsf)
-    /// chooses the SGs of the run and whose recreate step (sisr or pomo), as configured,
+    /// The run whose SGs are labelled: a loop method whose scorer (random, potential, nsf or
+    /// nrr-heuristic's by-count) chooses the SGs of the run and whose recreate step (sisr or pomo), as configured,
     /// labels every candidate.
     #[command(flatten)]
     config: ConfigArgs,

@@ -3,8 +3,9 @@
 //! Runs a loop method (the shared configuration flags) on each instance under `--time` and/or
 //! `--iterations`, and records, for every SG the run itself recreated, its trial features
 //! ([`nrr_heuristics::TrialFeatures`], computed at the call that chose it) and what its
-//! recreation gained. Driven by the `random` scorer (nrr-heuristic's own), the recorded SGs
-//! are a uniform sample of the candidates; driven by a learned scorer, they are the states
+//! recreation gained. Driven by random scores (nrr-heuristic's own below 300 candidate SGs, as
+//! on every training instance of `training/delegate`), the recorded SGs are a uniform sample
+//! of the candidates; driven by a learned scorer, they are the states
 //! that scorer leads to. No extra recreation is run, so a run costs what the solve costs.
 //! One `.npz` per instance (format in `training/README.md`); an instance whose file exists is
 //! skipped, so a killed run resumes.

@@ -112,8 +112,8 @@ fn sg_data_labels_every_candidate_and_skips_finished_instances() {
         ),
         (&["--model", "pomo-n50"][..], "pomo recreate only"),
         (
-            &["--backend", "tract"][..],
-            "apply to the learned parts (POMO, NSF) only",
+            &["--method", "rr", "--backend", "tract"][..],
+            "apply to the learned parts (POMO, NSF, the delegate) only, which rr",
         ),
         (
             &["--method", "nrr", "--model", "/nonexistent/pomo-x"][..],
@@ -208,8 +208,9 @@ fn sg_data_records_the_scores_of_the_runs_scorer() {
         assert_eq!(meta, [100, 206, 1, scorer_code, 0], "{flags:?}");
         npz_arrays::<f64>(dir.path(), "X-n101-k25", &["inner_score"]).remove(0)
     };
-    // nrr-heuristic's own scorer is random (code 0).
-    let random = inner_scores(&["--method", "nrr-heuristic"], 0);
+    // nrr-heuristic's own scorer is by-count (code 3): random on X-n101's few SGs.
+    let random = inner_scores(&["--method", "nrr-heuristic"], 3);
+    assert_eq!(inner_scores(&["--scorer", "random"], 0), random);
     let potential = inner_scores(&["--scorer", "potential"], 1);
     let nsf = inner_scores(&["--scorer", "nsf"], 2);
     assert!(!random.is_empty());

@@ -18,7 +18,9 @@ type FindModel<'r> = dyn Fn(&str) -> Result<PathBuf, String> + 'r;
 ///
 /// The default takes a configured model as a path prefix as it is (`models/pomo-n100` reads
 /// `models/pomo-n100.json`) and runs models on the built-in backend. The `nrr` binary also
-/// finds its shipped models by name, beside the executable.
+/// finds its shipped models by name, beside the executable. The shipped delegate model
+/// (`delegate-sisr`, the default preset's) is compiled in: where no file of that name is found,
+/// the built-in copy is used.
 pub struct Resources<'r> {
     find_model: Box<FindModel<'r>>,
     #[cfg(feature = "neural")]
@@ -69,6 +71,28 @@ impl<'r> Resources<'r> {
         };
         let path = (self.find_model)(name).map_err(fail)?;
         load(&path, &self.backend).map_err(|e| fail(format!("loading {}: {e}", path.display())))
+    }
+
+    /// The delegate model `name`: as [`Self::load`] finds and loads it, except that the shipped
+    /// model's name, where the finder finds no file of it, is the copy compiled into
+    /// `nrr-neural`.
+    #[cfg(feature = "neural")]
+    fn load_delegate(&self, name: &str) -> Result<nrr_neural::DelegateModel, ConfigError> {
+        use nrr_neural::delegate::BUILT_IN_DELEGATE;
+        let found = (self.find_model)(name)
+            .is_ok_and(|p| nrr_neural::delegate::metadata_file(&p).is_file());
+        if name == BUILT_IN_DELEGATE && !found {
+            return nrr_neural::DelegateModel::built_in(&self.backend).map_err(|e| {
+                ConfigError::Model {
+                    what: "delegate model",
+                    name: name.to_string(),
+                    message: format!("loading the built-in copy: {e}"),
+                }
+            });
+        }
+        self.load("delegate model", name, |path, backend| {
+            nrr_neural::DelegateModel::load(path, backend)
+        })
     }
 }
 
@@ -224,6 +248,15 @@ fn build_scorer(
             build_scorer(primary, resources)?,
             build_scorer(fallback, resources)?,
         )),
+        ScorerConfig::ByCount {
+            min_candidates,
+            few,
+            many,
+        } => Box::new(nrr_core::ByCountScorer::new(
+            *min_candidates,
+            build_scorer(few, resources)?,
+            build_scorer(many, resources)?,
+        )),
         #[cfg(feature = "neural")]
         ScorerConfig::Nsf(p) => {
             let model = resources.load("NSF model", &p.model, |path, backend| {
@@ -238,9 +271,7 @@ fn build_scorer(
         }
         #[cfg(feature = "neural")]
         ScorerConfig::Delegate(p) => {
-            let model = resources.load("delegate model", &p.model, |path, backend| {
-                nrr_neural::DelegateModel::load(path, backend)
-            })?;
+            let model = resources.load_delegate(&p.model)?;
             Box::new(nrr_neural::DelegateScorer::new(model, p.clone())?)
         }
         #[cfg(not(feature = "neural"))]

@@ -29,6 +29,7 @@
 
 mod build;
 mod error;
+mod ignored;
 mod models;
 mod overrides;
 mod presets;
@@ -39,8 +40,9 @@ pub use build::Resources;
 pub use error::ConfigError;
 pub use models::{MODELS_ENV, find_model};
 pub use presets::{
-    NRR_HEURISTIC_SG_MAX_CUSTOMERS, NRR_HEURISTIC_SG_MAX_SHARE, NRR_HEURISTIC_SG_MIN_TOURS,
-    NRR_HEURISTIC_SG_TARGET, NRR_HEURISTIC_SISR_PER_CUSTOMER, NRR_SG_TARGET, Preset, RESTART_AFTER,
+    DELEGATE_MIN_CANDIDATES, NRR_HEURISTIC_SG_MAX_CUSTOMERS, NRR_HEURISTIC_SG_MAX_SHARE,
+    NRR_HEURISTIC_SG_MIN_TOURS, NRR_HEURISTIC_SG_TARGET, NRR_HEURISTIC_SISR_PER_CUSTOMER,
+    NRR_SG_TARGET, Preset, RESTART_AFTER,
 };
 pub use sections::{InitConfig, SearchConfig};
 
@@ -79,8 +81,8 @@ impl SolverConfig {
         self.search.is_none()
     }
 
-    /// Whether building it needs the learned models (the POMO recreate or the NSF scorer, also
-    /// as a part of a fallback scorer).
+    /// Whether building it needs the learned models (the POMO recreate, the NSF or delegate
+    /// scorer, also as a part of a fallback or by-count scorer).
     pub fn uses_models(&self) -> bool {
         fn learned(scorer: &sections::ScorerConfig) -> bool {
             match scorer {
@@ -88,6 +90,7 @@ impl SolverConfig {
                 sections::ScorerConfig::Fallback { primary, fallback } => {
                     learned(primary) || learned(fallback)
                 }
+                sections::ScorerConfig::ByCount { few, many, .. } => learned(few) || learned(many),
                 sections::ScorerConfig::Random
                 | sections::ScorerConfig::Potential(_)
                 | sections::ScorerConfig::Recency => false,
@@ -107,6 +110,9 @@ impl SolverConfig {
                 None => e.to_string(),
             },
         })?;
+        if let Ok(given) = toml::from_str::<toml::Table>(text) {
+            ignored::check_no_ignored_key(&given, &config)?;
+        }
         config.validate()?;
         Ok(config)
     }

@@ -51,8 +51,10 @@ impl SolverConfig {
         }
         table.insert(last.to_string(), parse_value(value));
         let changed: SolverConfig = root
+            .clone()
             .try_into()
             .map_err(|e: toml::de::Error| fail(e.message().trim_end().to_string()))?;
+        crate::ignored::check_no_ignored_key(&root, &changed).map_err(|e| fail(e.to_string()))?;
         changed.validate().map_err(|e| fail(e.to_string()))?;
         *self = changed;
         Ok(())

@@ -32,8 +32,9 @@ pub enum Preset {
     /// 30,000 customers, `NRR_HEURISTIC_FEWER_ROUTES_MAX_CUSTOMERS`), disjoint
     /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
     /// rule: 200 customers, at least 16 tours up to 1/8 of the customers; one partition kept
-    /// for `⌈n / 50,000⌉` iterations, `NRR_HEURISTIC_SG_KEEP_PARTITION_PER`), random scores,
-    /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
+    /// for `⌈n / 50,000⌉` iterations, `NRR_HEURISTIC_SG_KEEP_PARTITION_PER`), random scores
+    /// below 300 candidate SGs and the learned delegate's from there on
+    /// ([`DELEGATE_MIN_CANDIDATES`]; with the feature `neural`), disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
     /// the run (`NRR_HEURISTIC_RUN_COOLING`), its ruins grow on long tours
     /// (`NRR_HEURISTIC_STRING_SHARE`), its first sub-solves are short
     /// (`NRR_HEURISTIC_WARM_UP`) and long runs get deeper ones
@@ -47,8 +48,9 @@ pub enum Preset {
     /// gap 1.41 → 1.18 % (Leuven2 3.17 → 1.59 %); the 32 X instances with n ≥ 501 at
     /// 30 s: 0.497 → 0.470 % (`docs/experiments/2026-12-16-adjacency-sgs.md`).
     ///
-    /// Random scores measured best: the scorer only matters where an iteration has more SGs
-    /// than the 16 it takes (here: large instances with short tours). At 60 s, 1 thread,
+    /// Random scores measured best below a few hundred candidates: the scorer only matters
+    /// where an iteration has more SGs than the 16 it takes (here: large instances with short
+    /// tours). At 60 s, 1 thread,
     /// seeds 1–3 (mean gap), Brussels1: random 1.55 %, learned NSF 1.71 %, potential 1.82 %;
     /// Flanders1: 1.48 / 1.63 / 1.69 %; Antwerp1 and Ghent1 equal within the seed spread
     /// (`docs/experiments/2026-12-16-nsf-scorer.md`). Scorers that rank by expected gain keep
@@ -99,6 +101,18 @@ pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
 /// customers it was half of an iteration's time (perf, two threads); kept, 1.7 → 4.1
 /// iterations a second there (`docs/experiments/2026-12-23-million-iterations.md`).
 pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
+
+/// Fewest candidate SGs of a call that `nrr-heuristic` scores with the learned delegate
+/// (`delegate-sisr`) instead of random scores, also the default of a `by-count` scorer. One
+/// thread, seeds 1–3, each beside random of the same seed: where a call has many hundreds to
+/// thousands of candidates of which it takes 16, the delegate won every run: a generated
+/// 100,000-customer instance (~500 candidates) at 60 s, 443.87 M against 443.98 M (−0.025 %);
+/// a generated 200,000 (~1,000–1,250) at 60 s, 593 s and on two threads, in 13 of 13
+/// settings (−0.011 to −0.024 %). On the 22–125 candidates of Belgium and Italy (Antwerp1 to
+/// Molise) it tied random in most settings and lost beyond the spread in a few (Valle-D-Aosta
+/// +0.034 % on two threads), so below this count the run is exactly the random-score run
+/// (`docs/experiments/2026-12-23-learned-delegate.md`).
+pub const DELEGATE_MIN_CANDIDATES: usize = 300;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
@@ -327,7 +341,7 @@ impl Preset {
                         keep_partition_per: Some(NRR_HEURISTIC_SG_KEEP_PARTITION_PER),
                         ..AdjacencyParams::default()
                     }),
-                    ScorerConfig::Random,
+                    nrr_heuristic_scorer(),
                     SelectorConfig::Disjoint(DisjointParams { max: 16 }),
                     RecreateConfig::Sisr(SisrParams {
                         iterations: IterationBudget::PerCustomer(NRR_HEURISTIC_SISR_PER_CUSTOMER),
@@ -353,6 +367,21 @@ impl Preset {
                 ),
             ),
         }
+    }
+}
+
+/// The scorer of `nrr-heuristic`: with the feature `neural` (the `nrr` binary, the Python
+/// package), random scores on calls with fewer than [`DELEGATE_MIN_CANDIDATES`] SGs and the
+/// shipped delegate model on the others; without it, random scores on every call.
+fn nrr_heuristic_scorer() -> ScorerConfig {
+    if cfg!(feature = "neural") {
+        ScorerConfig::ByCount {
+            min_candidates: DELEGATE_MIN_CANDIDATES,
+            few: Box::new(ScorerConfig::Random),
+            many: Box::new(ScorerConfig::Delegate(DelegateParams::default())),
+        }
+    } else {
+        ScorerConfig::Random
     }
 }
 

@@ -196,6 +196,35 @@ pub enum ScorerConfig {
         #[serde(default = "potential_scorer")]
         fallback: Box<ScorerConfig>,
     },
+    /// `many`'s scores on calls with at least `min_candidates` SGs, `few`'s on the others
+    /// (`ByCountScorer`): a learned choice where there are many candidates, a uniform one where
+    /// the selection takes a large share of them anyway. Its sections are
+    /// `[search.scorer.few]` and `[search.scorer.many]`; by default random and the delegate
+    /// from [`DELEGATE_MIN_CANDIDATES`](crate::DELEGATE_MIN_CANDIDATES) candidates
+    /// up.
+    ByCount {
+        /// Fewest SGs of a call that `many` scores, at least 1.
+        #[serde(default = "delegate_min_candidates")]
+        min_candidates: usize,
+        /// The scorer of the calls with fewer SGs.
+        #[serde(default = "random_scorer")]
+        few: Box<ScorerConfig>,
+        /// The scorer of the calls with `min_candidates` SGs or more.
+        #[serde(default = "delegate_scorer")]
+        many: Box<ScorerConfig>,
+    },
+}
+
+fn delegate_min_candidates() -> usize {
+    crate::presets::DELEGATE_MIN_CANDIDATES
+}
+
+fn random_scorer() -> Box<ScorerConfig> {
+    Box::new(ScorerConfig::Random)
+}
+
+fn delegate_scorer() -> Box<ScorerConfig> {
+    Box::new(ScorerConfig::Delegate(DelegateParams::default()))
 }
 
 fn nsf_scorer() -> Box<ScorerConfig> {
@@ -280,6 +309,7 @@ impl ScorerConfig {
             ScorerConfig::Delegate(_) => "delegate",
             ScorerConfig::Nsf(_) => "nsf",
             ScorerConfig::Fallback { .. } => "fallback",
+            ScorerConfig::ByCount { .. } => "by-count",
         }
     }
 }

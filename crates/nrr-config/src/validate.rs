@@ -64,7 +64,8 @@ pub(crate) fn validate_scorer(scorer: &ScorerConfig) -> Result<(), ParamError> {
     validate_scorer_at("search.scorer", scorer)
 }
 
-/// The ranges of a scorer section at `prefix` (a fallback scorer's nested ones below it).
+/// The ranges of a scorer section at `prefix` (a fallback or by-count scorer's nested ones
+/// below it).
 fn validate_scorer_at(prefix: &str, scorer: &ScorerConfig) -> Result<(), ParamError> {
     match scorer {
         ScorerConfig::Random | ScorerConfig::Recency => Ok(()),
@@ -74,6 +75,16 @@ fn validate_scorer_at(prefix: &str, scorer: &ScorerConfig) -> Result<(), ParamEr
         ScorerConfig::Fallback { primary, fallback } => {
             validate_scorer_at(&format!("{prefix}.primary"), primary)?;
             validate_scorer_at(&format!("{prefix}.fallback"), fallback)
+        }
+        ScorerConfig::ByCount {
+            min_candidates,
+            few,
+            many,
+        } => {
+            let count = u64::try_from(*min_candidates).unwrap_or(u64::MAX);
+            Check::under(prefix).at_least("min_candidates", count, 1)?;
+            validate_scorer_at(&format!("{prefix}.few"), few)?;
+            validate_scorer_at(&format!("{prefix}.many"), many)
         }
     }
 }

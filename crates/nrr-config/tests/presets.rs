@@ -21,10 +21,9 @@ fn problem(name: &str) -> Problem {
 #[test]
 fn every_method_returns_a_validated_solution_with_recomputed_cost() {
     let problem = problem("X-n101-k25");
-    for method in Preset::ALL
-        .into_iter()
-        .filter(|p| !p.config().uses_models())
-    {
+    // The paper's nrr needs the POMO model files (its own test below); nrr-heuristic's delegate
+    // is compiled in.
+    for method in Preset::ALL.into_iter().filter(|&p| p != Preset::Nrr) {
         let result = solve(method, &problem, Stop::Iterations(30), 1);
         result.solution.validate(problem.instance()).unwrap();
         assert_eq!(

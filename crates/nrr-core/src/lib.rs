@@ -7,13 +7,15 @@
 //! - the six strategy traits of the ruin-recreate loop ([`InitialSolution`],
 //!   [`SubGraphBuilder`], [`Scorer`] with [`Selector`], [`Recreate`], [`Acceptance`]), the
 //!   built-in selection policies ([`select`]), [`FallbackScorer`] (a second scorer where the
-//!   first fails), [`Stop`] rules and [`Observer`]s;
+//!   first fails), [`ByCountScorer`] (one scorer for calls with few candidate SGs, another for
+//!   many), [`Stop`] rules and [`Observer`]s;
 //! - [`params`]: the [`Params`](params::Params) trait every built-in strategy's parameter
 //!   type implements (serde defaults, one range check that names the key);
 //! - the [`Engine`] that runs them ([`WorkingSolution`] keeps tour summaries incremental and
 //!   [`SubProblem`] turns a ruined [`SubGraph`] into a standalone CVRP).
 #![deny(missing_docs)]
 
+mod by_count;
 mod construct;
 mod engine;
 mod fallback;
@@ -29,6 +31,7 @@ mod stop;
 mod strategy;
 mod subgraph;
 
+pub use by_count::{ByCountScorer, ByCountStats};
 pub use construct::construct;
 pub use engine::{Engine, EngineError, Restart, RestartFrom, RunResult, RunStats};
 pub use fallback::{FallbackError, FallbackScorer, FallbackStats};

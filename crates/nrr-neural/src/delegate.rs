@@ -12,7 +12,8 @@
 use crate::backend::{Backend, environment};
 use crate::error::{NeuralError, Result};
 use crate::model::{
-    RawGraph, check_session, graph_paths, metadata_path, open_session, parse_json, read_text,
+    RawGraph, check_session, graph_paths, metadata_path, open_session, open_session_from_memory,
+    parse_json, read_text,
 };
 use crate::online::{OnlineCorrection, delegate_target};
 use nrr_core::params::{Check, ParamError, Params};
@@ -28,6 +29,26 @@ use std::time::{Duration, Instant};
 
 /// The graph's input names.
 pub const DELEGATE_INPUTS: [&str; 1] = ["sg_feat"];
+
+/// The name of the shipped delegate model, whose files (`models/delegate-sisr.json` and
+/// `.onnx`, 25 kB) are also compiled into this crate ([`DelegateModel::built_in`]), so the
+/// default preset needs no model folder.
+pub const BUILT_IN_DELEGATE: &str = "delegate-sisr";
+
+/// The metadata file that [`DelegateModel::load`] reads for `prefix` (`<prefix>.json`, or
+/// `prefix` itself when it ends in `.json`).
+///
+/// ```
+/// use std::path::Path;
+/// let file = nrr_neural::delegate::metadata_file(Path::new("models/delegate-sisr"));
+/// assert_eq!(file, Path::new("models/delegate-sisr.json"));
+/// ```
+pub fn metadata_file(prefix: &Path) -> std::path::PathBuf {
+    metadata_path(prefix)
+}
+
+const BUILT_IN_JSON: &str = include_str!("../../../models/delegate-sisr.json");
+const BUILT_IN_ONNX: &[u8] = include_bytes!("../../../models/delegate-sisr.onnx");
 
 /// What the metadata says about a delegate model (the parts this crate uses or reports).
 #[derive(Debug, Clone, PartialEq)]
@@ -133,6 +154,25 @@ impl DelegateModel {
         let env = environment(backend)?;
         let session = open_session(&env, backend, &path)?;
         check_session("delegate", &path, &session, &raw.tensors)?;
+        Ok(Self { info, session })
+    }
+
+    /// The shipped model [`BUILT_IN_DELEGATE`] from the copy compiled into this crate (the
+    /// files of `models/` when it was built), checked as [`Self::load`] checks a file.
+    ///
+    /// ```
+    /// use nrr_neural::{Backend, DelegateModel};
+    /// let model = DelegateModel::built_in(&Backend::Tract)?;
+    /// assert_eq!(model.info().name, "sisr");
+    /// # Ok::<(), nrr_neural::NeuralError>(())
+    /// ```
+    pub fn built_in(backend: &Backend) -> Result<Self> {
+        let json = Path::new("(built in) models/delegate-sisr.json");
+        let (info, raw) = parse_meta(BUILT_IN_JSON, json)?;
+        let env = environment(backend)?;
+        let session = open_session_from_memory(&env, backend, BUILT_IN_ONNX)?;
+        let graph = Path::new("(built in) models/delegate-sisr.onnx");
+        check_session("delegate", graph, &session, &raw.tensors)?;
         Ok(Self { info, session })
     }
 

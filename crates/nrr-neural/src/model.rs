@@ -374,6 +374,22 @@ pub(crate) fn open_session(
     backend: &Backend,
     path: &Path,
 ) -> Result<Session> {
+    Ok(session_builder(env, backend)?.commit_from_file(path)?)
+}
+
+/// A session of the ONNX graph `bytes` on `backend`, as [`open_session`] opens a file.
+pub(crate) fn open_session_from_memory(
+    env: &ort::environment::Environment,
+    backend: &Backend,
+    bytes: &[u8],
+) -> Result<Session> {
+    Ok(session_builder(env, backend)?.commit_from_memory(bytes)?)
+}
+
+fn session_builder(
+    env: &ort::environment::Environment,
+    backend: &Backend,
+) -> Result<ort::session::builder::SessionBuilder> {
     let mut builder = Session::builder(env)?
         .with_optimization_level(GraphOptimizationLevel::Level3)
         .map_err(ort::Error::from)?;
@@ -385,7 +401,7 @@ pub(crate) fn open_session(
             .with_inter_threads(1)
             .map_err(ort::Error::from)?;
     }
-    Ok(builder.commit_from_file(path)?)
+    Ok(builder)
 }
 
 impl ModelInfo {

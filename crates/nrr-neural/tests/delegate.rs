@@ -1,5 +1,5 @@
-//! The learned delegate on the embedded (tract) backend: parity with scikit-learn, a run it
-//! drives, and the errors for missing or mismatched models.
+//! The learned delegate on the embedded (tract) backend: parity with scikit-learn (its file and
+//! its built-in copy), a run it drives, and the errors for missing or mismatched models.
 
 use nrr_core::select::Disjoint;
 use nrr_core::{Engine, Problem, Stop};
@@ -14,6 +14,7 @@ fn prefix() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("../../models/delegate-sisr")
 }
 
+/// The file and the copy compiled in give scikit-learn's scores.
 #[test]
 fn tract_delegate_scores_match_scikit_learn() {
     let text = std::fs::read_to_string(prefix().with_file_name("delegate-sisr-parity.json"))
@@ -37,10 +38,15 @@ fn tract_delegate_scores_match_scikit_learn() {
         .map(|v| v.as_f64().unwrap())
         .collect();
     assert_eq!(rows.len(), want.len() * TRIAL_FEATURES.len());
-    let mut model = DelegateModel::load(prefix(), &Backend::Tract).unwrap();
-    let got = model.predict(want.len(), &rows).unwrap();
-    for (g, w) in got.iter().zip(&want) {
-        assert!((f64::from(*g) - w).abs() < 1e-3, "{g} vs {w}");
+    let file = DelegateModel::load(prefix(), &Backend::Tract).unwrap();
+    let built_in = DelegateModel::built_in(&Backend::Tract).unwrap();
+    assert_eq!(file.info(), built_in.info());
+    for mut model in [file, built_in] {
+        let got = model.predict(want.len(), &rows).unwrap();
+        assert_eq!(got.len(), want.len());
+        for (g, w) in got.iter().zip(&want) {
+            assert!((f64::from(*g) - w).abs() < 1e-3, "{g} vs {w}");
+        }
     }
 }
 

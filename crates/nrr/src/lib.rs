@@ -54,10 +54,10 @@ pub mod prelude {
     pub use nrr_config::{ConfigError, Preset, Resources, SolverConfig};
     pub use nrr_core::select::{Disjoint, Greedy, Multi, Sampling};
     pub use nrr_core::{
-        AcceptContext, Acceptance, DEPOT, Engine, EngineError, Event, FallbackScorer, Halt,
-        InitialSolution, Instance, Keep, Metric, NodeId, Observer, Problem, Recreate, Route,
-        RunResult, ScoreContext, Scorer, Selection, Selector, Solution, SolverRng, Stop,
-        StrategyError, SubGraph, SubGraphBuilder, SubProblem, Tour, TourId, WorkingSolution,
+        AcceptContext, Acceptance, ByCountScorer, DEPOT, Engine, EngineError, Event,
+        FallbackScorer, Halt, InitialSolution, Instance, Keep, Metric, NodeId, Observer, Problem,
+        Recreate, Route, RunResult, ScoreContext, Scorer, Selection, Selector, Solution, SolverRng,
+        Stop, StrategyError, SubGraph, SubGraphBuilder, SubProblem, Tour, TourId, WorkingSolution,
         construct,
     };
     pub use nrr_data::{read_sol, read_vrp, write_sol};

@@ -2,7 +2,8 @@
 # one.sh NRR INSTANCE SCORER SEED BUDGET OUTDIR : one `nrr solve --method nrr-heuristic` run,
 # its JSON line appended to OUTDIR/runs.jsonl. INSTANCE: a Belgium or Italy name, or
 # genNk, e.g. gen200k (`nrr generate --dist mixed --n 200000 --count 1 --seed 7`, made in
-# $GEN, default /tmp/nrr-gen, if missing). SCORER: random | potential | recency | delegate
+# $GEN, default /tmp/nrr-gen, if missing). SCORER: preset (the preset's own: by-count, the
+# delegate from 300 candidate SGs) | random | potential | recency | delegate
 # (the shipped models/delegate-sisr) | delegate-NAME (docs/results/delegate/models/
 # delegate-NAME, a model tried on the way), either with `+xW` for exploration W and/or `+oM`
 # for the online correction with a memory of M calls (`search.scorer.online_memory`); any
@@ -20,6 +21,7 @@ case $inst in
 esac
 name=${scorer%%+*}
 case $name in
+  preset) SC=() ;;
   delegate) SC=(--scorer delegate) ;;
   delegate-*) SC=(--scorer delegate --nsf-model "docs/results/delegate/models/$name") ;;
   *) SC=(--scorer "$name") ;;

@@ -1,0 +1,149 @@
+//! The `by-count` scorer kind: parsing, defaults, nested keys in errors, building it (the
+//! shipped delegate compiled in) and runs that it leaves exactly as `few`'s where no call
+//! reaches the threshold.
+
+use nrr_config::sections::{DelegateParams, ScorerConfig};
+use nrr_config::{ConfigError, Preset, Resources, SolverConfig};
+use nrr_core::{Problem, RunResult, Stop};
+use std::path::Path;
+
+fn scorer_of(config: &SolverConfig) -> &ScorerConfig {
+    &config.search.as_ref().expect("a loop").scorer
+}
+
+/// `rr` (tour-knn SGs: one per tour, 26 on X-n101-k25) with `scorer`.
+fn rr_with(scorer: ScorerConfig) -> SolverConfig {
+    let mut config = Preset::Rr.config();
+    config.search.as_mut().expect("a loop").scorer = scorer;
+    config
+}
+
+fn x101() -> Problem {
+    let path =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data/cvrplib/X/X-n101-k25.vrp");
+    Problem::new(nrr_data::read_vrp(&path).expect("benchmark instance parses"))
+}
+
+fn run(config: &SolverConfig, problem: &Problem) -> RunResult {
+    config
+        .solve(
+            problem,
+            &Resources::default(),
+            Stop::Iterations(20),
+            3,
+            vec![],
+        )
+        .unwrap()
+}
+
+#[test]
+fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
+    let config = SolverConfig::from_toml(
+        r#"
+        [init.construction]
+        kind = "savings"
+        [search.subgraphs]
+        kind = "tour-knn"
+        [search.scorer]
+        kind = "by-count"
+        [search.selector]
+        kind = "multi"
+        [search.recreate]
+        kind = "best-insertion"
+        [search.acceptance]
+        kind = "threshold"
+        "#,
+    )
+    .unwrap();
+    let expected = ScorerConfig::ByCount {
+        min_candidates: nrr_config::DELEGATE_MIN_CANDIDATES,
+        few: Box::new(ScorerConfig::Random),
+        many: Box::new(ScorerConfig::Delegate(DelegateParams::default())),
+    };
+    assert_eq!(scorer_of(&config), &expected);
+    assert_eq!(expected.kind(), "by-count");
+    assert!(config.uses_models());
+    let again = SolverConfig::from_toml(&config.to_toml().unwrap()).unwrap();
+    assert_eq!(again, config);
+
+    let mut config = config;
+    config.set("search.scorer.many.kind", "potential").unwrap();
+    assert!(!config.uses_models());
+    let e = config
+        .set("search.scorer.min_candidates", "0")
+        .expect_err("0 is refused");
+    assert!(
+        e.to_string()
+            .contains("search.scorer.min_candidates: must be at least 1"),
+        "{e}"
+    );
+    // A key the random scorer does not have is refused, not dropped (in `set` and in a file).
+    let e = config
+        .set("search.scorer.few.noise", "-1")
+        .expect_err("random has no noise");
+    assert!(e.to_string().contains("search.scorer.few.noise"), "{e}");
+    let mut text = config.to_toml().unwrap();
+    text = text.replace(
+        "[search.scorer.few]\n",
+        "[search.scorer.few]\nnoise = 0.5\n",
+    );
+    let e = SolverConfig::from_toml(&text).expect_err("refused");
+    assert!(
+        matches!(&e, ConfigError::Invalid { key, .. } if key == "search.scorer.few.noise"),
+        "{e}"
+    );
+}
+
+#[test]
+fn below_the_threshold_a_run_is_exactly_the_few_scorers_run() {
+    let problem = x101();
+    let random = run(&rr_with(ScorerConfig::Random), &problem);
+    let delegate = ScorerConfig::Delegate(DelegateParams::default());
+    let by_count = |min_candidates| ScorerConfig::ByCount {
+        min_candidates,
+        few: Box::new(ScorerConfig::Random),
+        many: Box::new(delegate.clone()),
+    };
+    if !cfg!(feature = "neural") {
+        let e = rr_with(by_count(300))
+            .engine(&problem, &Resources::default())
+            .err()
+            .expect("the delegate needs the feature");
+        assert!(matches!(e, ConfigError::NeuralDisabled { .. }), "{e}");
+        return;
+    }
+    // The default resources find no `delegate-sisr.json` here: the built-in copy is used.
+    let below = run(&rr_with(by_count(300)), &problem);
+    assert_eq!(below.solution, random.solution);
+    assert_eq!(below.cost, random.cost);
+    // With a threshold every call reaches, the run is the delegate's.
+    let above = run(&rr_with(by_count(1)), &problem);
+    let learned = run(&rr_with(delegate), &problem);
+    assert_eq!(above.solution, learned.solution);
+    assert_ne!(
+        above.solution, random.solution,
+        "the delegate chose otherwise"
+    );
+    for r in [&below, &above] {
+        r.solution.validate(problem.instance()).unwrap();
+        assert_eq!(r.cost, r.solution.cost(problem.instance()));
+    }
+}
+
+#[test]
+fn a_delegate_model_named_but_missing_is_still_an_error() {
+    if !cfg!(feature = "neural") {
+        return;
+    }
+    let scorer = ScorerConfig::ByCount {
+        min_candidates: 300,
+        few: Box::new(ScorerConfig::Random),
+        many: Box::new(ScorerConfig::Delegate(DelegateParams {
+            model: "/nonexistent/delegate-sisr".into(),
+            ..DelegateParams::default()
+        })),
+    };
+    let e = scorer.build(&Resources::default()).err().expect("refused");
+    assert!(matches!(e, ConfigError::Model { .. }), "{e}");
+    assert!(e.to_string().contains("/nonexistent/delegate-sisr"), "{e}");
+}
