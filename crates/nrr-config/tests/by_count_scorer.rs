@@ -11,9 +11,13 @@ fn scorer_of(config: &SolverConfig) -> &ScorerConfig {
     &config.search.as_ref().expect("a loop").scorer
 }
 
-/// `rr` (tour-knn SGs: one per tour, 26 on X-n101-k25) with `scorer`.
-fn rr_with(scorer: ScorerConfig) -> SolverConfig {
-    let mut config = Preset::Rr.config();
+/// `nrr-heuristic` on tour-knn SGs (one per tour: 28 on X-n101-k25's start, of which it
+/// recreates up to 16 disjoint ones) with `scorer`.
+fn heuristic_with(scorer: ScorerConfig) -> SolverConfig {
+    let mut config = Preset::NrrHeuristic.config();
+    config
+        .set("search.subgraphs.kind", "tour-knn")
+        .expect("a known kind");
     config.search.as_mut().expect("a loop").scorer = scorer;
     config
 }
@@ -97,7 +101,7 @@ fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
 #[test]
 fn below_the_threshold_a_run_is_exactly_the_few_scorers_run() {
     let problem = x101();
-    let random = run(&rr_with(ScorerConfig::Random), &problem);
+    let random = run(&heuristic_with(ScorerConfig::Random), &problem);
     let delegate = ScorerConfig::Delegate(DelegateParams::default());
     let by_count = |min_candidates| ScorerConfig::ByCount {
         min_candidates,
@@ -105,7 +109,7 @@ fn below_the_threshold_a_run_is_exactly_the_few_scorers_run() {
         many: Box::new(delegate.clone()),
     };
     if !cfg!(feature = "neural") {
-        let e = rr_with(by_count(300))
+        let e = heuristic_with(by_count(300))
             .engine(&problem, &Resources::default())
             .err()
             .expect("the delegate needs the feature");
@@ -113,12 +117,12 @@ fn below_the_threshold_a_run_is_exactly_the_few_scorers_run() {
         return;
     }
     // The default resources find no `delegate-sisr.json` here: the built-in copy is used.
-    let below = run(&rr_with(by_count(300)), &problem);
+    let below = run(&heuristic_with(by_count(300)), &problem);
     assert_eq!(below.solution, random.solution);
     assert_eq!(below.cost, random.cost);
     // With a threshold every call reaches, the run is the delegate's.
-    let above = run(&rr_with(by_count(1)), &problem);
-    let learned = run(&rr_with(delegate), &problem);
+    let above = run(&heuristic_with(by_count(1)), &problem);
+    let learned = run(&heuristic_with(delegate), &problem);
     assert_eq!(above.solution, learned.solution);
     assert_ne!(
         above.solution, random.solution,
