@@ -22,7 +22,7 @@ use std::time::Instant;
 const DATA_K: usize = 25;
 
 /// The scorer kinds of `meta[3]`, by their code: the scorer that chose the labelled run's SGs
-/// (`by-count`: nrr-heuristic's own, random on calls with fewer than its `min_candidates` SGs).
+/// (`by-count`: nrr-heuristic's own, random on calls outside its `min_candidates` to `max_candidates` SGs).
 const SCORER_CODES: [&str; 4] = ["random", "potential", "nsf", "by-count"];
 /// The recreate kinds of `meta[4]`, by their code: the recreate step whose gains are the labels.
 const RECREATE_CODES: [&str; 2] = ["sisr", "pomo"];

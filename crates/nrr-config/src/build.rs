@@ -250,10 +250,11 @@ fn build_scorer(
         )),
         ScorerConfig::ByCount {
             min_candidates,
+            max_candidates,
             few,
             many,
         } => Box::new(nrr_core::ByCountScorer::new(
-            *min_candidates,
+            *min_candidates..=*max_candidates,
             build_scorer(few, resources)?,
             build_scorer(many, resources)?,
         )),

@@ -33,8 +33,9 @@ pub enum Preset {
     /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
     /// rule: 200 customers, at least 16 tours up to 1/8 of the customers; one partition kept
     /// for `⌈n / 50,000⌉` iterations, `NRR_HEURISTIC_SG_KEEP_PARTITION_PER`), random scores
-    /// below 300 candidate SGs and the learned delegate's from there on
-    /// ([`DELEGATE_MIN_CANDIDATES`]; with the feature `neural`), disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
+    /// outside 300–1,500 candidate SGs and the learned delegate's within
+    /// ([`DELEGATE_MIN_CANDIDATES`], [`DELEGATE_MAX_CANDIDATES`]; with the feature `neural`),
+    /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
     /// the run (`NRR_HEURISTIC_RUN_COOLING`), its ruins grow on long tours
     /// (`NRR_HEURISTIC_STRING_SHARE`), its first sub-solves are short
     /// (`NRR_HEURISTIC_WARM_UP`) and long runs get deeper ones
@@ -103,7 +104,7 @@ pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
 pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 
 /// Fewest candidate SGs of a call that `nrr-heuristic` scores with the learned delegate
-/// (`delegate-sisr`) instead of random scores, also the default of a `by-count` scorer. One
+/// (`delegate-sisr`) instead of random scores (up to [`DELEGATE_MAX_CANDIDATES`]), also the default of a `by-count` scorer. One
 /// thread, seeds 1–3, each beside random of the same seed: where a call has many hundreds to
 /// thousands of candidates of which it takes 16, the delegate won every run: a generated
 /// 100,000-customer instance (~500 candidates) at 60 s, 443.87 M against 443.98 M (−0.025 %);
@@ -113,6 +114,16 @@ pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 /// +0.034 % on two threads), so below this count the run is exactly the random-score run
 /// (`docs/experiments/2026-12-23-learned-delegate.md`).
 pub const DELEGATE_MIN_CANDIDATES: usize = 300;
+
+/// Most candidate SGs of a call that `nrr-heuristic` scores with the learned delegate, also
+/// the default of a `by-count` scorer. Its features cost time in proportion to the customers
+/// of the candidates, so its share of the run grows with the instance while an iteration's
+/// work does not: on two threads 2.2 % at 100,000 customers (~550–600 candidates), 4.2 % at
+/// 200,000 (~1,000–1,250), and at 1,000,000 (~5,000) 27 % of a 240 s run, which then did
+/// 459 iterations instead of random's 664 and ended no lower (4,617,936,522 against
+/// 4,617,920,909, seed 1). Above this count the run is random's
+/// (`docs/experiments/2026-12-23-learned-delegate.md`, session 34).
+pub const DELEGATE_MAX_CANDIDATES: usize = 1500;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
@@ -371,12 +382,14 @@ impl Preset {
 }
 
 /// The scorer of `nrr-heuristic`: with the feature `neural` (the `nrr` binary, the Python
-/// package), random scores on calls with fewer than [`DELEGATE_MIN_CANDIDATES`] SGs and the
-/// shipped delegate model on the others; without it, random scores on every call.
+/// package), the shipped delegate model on calls with [`DELEGATE_MIN_CANDIDATES`] to
+/// [`DELEGATE_MAX_CANDIDATES`] SGs and random scores on the others; without it, random scores
+/// on every call.
 fn nrr_heuristic_scorer() -> ScorerConfig {
     if cfg!(feature = "neural") {
         ScorerConfig::ByCount {
             min_candidates: DELEGATE_MIN_CANDIDATES,
+            max_candidates: DELEGATE_MAX_CANDIDATES,
             few: Box::new(ScorerConfig::Random),
             many: Box::new(ScorerConfig::Delegate(DelegateParams::default())),
         }

@@ -196,20 +196,24 @@ pub enum ScorerConfig {
         #[serde(default = "potential_scorer")]
         fallback: Box<ScorerConfig>,
     },
-    /// `many`'s scores on calls with at least `min_candidates` SGs, `few`'s on the others
-    /// (`ByCountScorer`): a learned choice where there are many candidates, a uniform one where
-    /// the selection takes a large share of them anyway. Its sections are
-    /// `[search.scorer.few]` and `[search.scorer.many]`; by default random and the delegate
-    /// from [`DELEGATE_MIN_CANDIDATES`](crate::DELEGATE_MIN_CANDIDATES) candidates
-    /// up.
+    /// `many`'s scores on calls with `min_candidates` to `max_candidates` SGs, `few`'s on the
+    /// others (`ByCountScorer`): a learned choice where there are many candidates and scoring
+    /// them stays cheap, a uniform one where the selection takes a large share of them anyway
+    /// or where there are too many to score. Its sections are `[search.scorer.few]` and
+    /// `[search.scorer.many]`; by default random and the delegate on
+    /// [`DELEGATE_MIN_CANDIDATES`](crate::DELEGATE_MIN_CANDIDATES) to
+    /// [`DELEGATE_MAX_CANDIDATES`](crate::DELEGATE_MAX_CANDIDATES) candidates.
     ByCount {
         /// Fewest SGs of a call that `many` scores, at least 1.
         #[serde(default = "delegate_min_candidates")]
         min_candidates: usize,
-        /// The scorer of the calls with fewer SGs.
+        /// Most SGs of a call that `many` scores, at least `min_candidates`.
+        #[serde(default = "delegate_max_candidates")]
+        max_candidates: usize,
+        /// The scorer of the other calls.
         #[serde(default = "random_scorer")]
         few: Box<ScorerConfig>,
-        /// The scorer of the calls with `min_candidates` SGs or more.
+        /// The scorer of the calls with `min_candidates` to `max_candidates` SGs.
         #[serde(default = "delegate_scorer")]
         many: Box<ScorerConfig>,
     },
@@ -217,6 +221,10 @@ pub enum ScorerConfig {
 
 fn delegate_min_candidates() -> usize {
     crate::presets::DELEGATE_MIN_CANDIDATES
+}
+
+fn delegate_max_candidates() -> usize {
+    crate::presets::DELEGATE_MAX_CANDIDATES
 }
 
 fn random_scorer() -> Box<ScorerConfig> {

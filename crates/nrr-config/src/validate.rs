@@ -78,11 +78,18 @@ fn validate_scorer_at(prefix: &str, scorer: &ScorerConfig) -> Result<(), ParamEr
         }
         ScorerConfig::ByCount {
             min_candidates,
+            max_candidates,
             few,
             many,
         } => {
-            let count = u64::try_from(*min_candidates).unwrap_or(u64::MAX);
-            Check::under(prefix).at_least("min_candidates", count, 1)?;
+            let count = |c: usize| u64::try_from(c).unwrap_or(u64::MAX);
+            let check = Check::under(prefix);
+            check.at_least("min_candidates", count(*min_candidates), 1)?;
+            check.at_least(
+                "max_candidates",
+                count(*max_candidates),
+                count(*min_candidates),
+            )?;
             validate_scorer_at(&format!("{prefix}.few"), few)?;
             validate_scorer_at(&format!("{prefix}.many"), many)
         }

@@ -1,6 +1,6 @@
 //! The `by-count` scorer kind: parsing, defaults, nested keys in errors, building it (the
-//! shipped delegate compiled in) and runs that it leaves exactly as `few`'s where no call
-//! reaches the threshold.
+//! shipped delegate compiled in) and runs that it leaves exactly as `few`'s where no call's
+//! count of SGs is in its range.
 
 use nrr_config::sections::{DelegateParams, ScorerConfig};
 use nrr_config::{ConfigError, Preset, Resources, SolverConfig};
@@ -61,6 +61,7 @@ fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
     .unwrap();
     let expected = ScorerConfig::ByCount {
         min_candidates: nrr_config::DELEGATE_MIN_CANDIDATES,
+        max_candidates: nrr_config::DELEGATE_MAX_CANDIDATES,
         few: Box::new(ScorerConfig::Random),
         many: Box::new(ScorerConfig::Delegate(DelegateParams::default())),
     };
@@ -81,6 +82,14 @@ fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
             .contains("search.scorer.min_candidates: must be at least 1"),
         "{e}"
     );
+    let e = config
+        .set("search.scorer.max_candidates", "299")
+        .expect_err("below the minimum");
+    assert!(
+        e.to_string()
+            .contains("search.scorer.max_candidates: must be at least 300"),
+        "{e}"
+    );
     // A key the random scorer does not have is refused, not dropped (in `set` and in a file).
     let e = config
         .set("search.scorer.few.noise", "-1")
@@ -99,17 +108,18 @@ fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
 }
 
 #[test]
-fn below_the_threshold_a_run_is_exactly_the_few_scorers_run() {
+fn outside_the_range_a_run_is_exactly_the_few_scorers_run() {
     let problem = x101();
     let random = run(&heuristic_with(ScorerConfig::Random), &problem);
     let delegate = ScorerConfig::Delegate(DelegateParams::default());
-    let by_count = |min_candidates| ScorerConfig::ByCount {
+    let by_count = |min_candidates, max_candidates| ScorerConfig::ByCount {
         min_candidates,
+        max_candidates,
         few: Box::new(ScorerConfig::Random),
         many: Box::new(delegate.clone()),
     };
     if !cfg!(feature = "neural") {
-        let e = heuristic_with(by_count(300))
+        let e = heuristic_with(by_count(300, 1500))
             .engine(&problem, &Resources::default())
             .err()
             .expect("the delegate needs the feature");
@@ -117,11 +127,14 @@ fn below_the_threshold_a_run_is_exactly_the_few_scorers_run() {
         return;
     }
     // The default resources find no `delegate-sisr.json` here: the built-in copy is used.
-    let below = run(&heuristic_with(by_count(300)), &problem);
+    let below = run(&heuristic_with(by_count(300, 1500)), &problem);
     assert_eq!(below.solution, random.solution);
     assert_eq!(below.cost, random.cost);
-    // With a threshold every call reaches, the run is the delegate's.
-    let above = run(&heuristic_with(by_count(1)), &problem);
+    // Above the range (X-n101-k25's calls have ~28 SGs), too.
+    let beyond = run(&heuristic_with(by_count(1, 2)), &problem);
+    assert_eq!(beyond.solution, random.solution);
+    // With a range every call is in, the run is the delegate's.
+    let above = run(&heuristic_with(by_count(1, 1500)), &problem);
     let learned = run(&heuristic_with(delegate), &problem);
     assert_eq!(above.solution, learned.solution);
     assert_ne!(
@@ -141,6 +154,7 @@ fn a_delegate_model_named_but_missing_is_still_an_error() {
     }
     let scorer = ScorerConfig::ByCount {
         min_candidates: 300,
+        max_candidates: 1500,
         few: Box::new(ScorerConfig::Random),
         many: Box::new(ScorerConfig::Delegate(DelegateParams {
             model: "/nonexistent/delegate-sisr".into(),

@@ -1,8 +1,10 @@
-//! [`ByCountScorer`]: one scorer where a call has few candidate SGs, another where it has many.
+//! [`ByCountScorer`]: one scorer where a call's count of candidate SGs is in a range, another
+//! outside it.
 
 use crate::state::{Problem, WorkingSolution};
 use crate::strategy::{ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError};
 use crate::subgraph::SubGraph;
+use std::ops::RangeInclusive;
 
 /// What a [`ByCountScorer`] did so far.
 #[derive(Debug, Clone, Default, PartialEq, Eq)]
@@ -10,17 +12,18 @@ use crate::subgraph::SubGraph;
 pub struct ByCountStats {
     /// Scoring calls.
     pub calls: u64,
-    /// Calls with at least the threshold's candidates, answered by the `many` scorer.
+    /// Calls with a candidate count in the range, answered by the `many` scorer.
     pub many_calls: u64,
 }
 
-/// Scores a call's SGs with `many` when there are at least `min_candidates` of them, and with
-/// `few` otherwise: a learned choice where there are many candidates to choose from, a cheap
-/// one where the selection takes most of them anyway.
+/// Scores a call's SGs with `many` when their count is in `candidates` (e.g. `300..=1500`),
+/// and with `few` otherwise: a learned choice where there are many candidates to choose from
+/// and scoring them all stays cheap, a uniform one where the selection takes most of them
+/// anyway or where there are too many to score.
 ///
 /// Each outcome goes to the scorer that answered the call it follows (a scorer's memory is
-/// kept from its own calls), so a run whose candidate count never reaches the threshold is
-/// exactly a run of `few`.
+/// kept from its own calls), so a run whose candidate count never enters the range is exactly
+/// a run of `few`.
 ///
 /// ```
 /// use nrr_core::*;
@@ -52,7 +55,7 @@ pub struct ByCountStats {
 /// let one = [SubGraph::new(&state, vec![0])];
 /// let two = [SubGraph::new(&state, vec![0]), SubGraph::new(&state, vec![1])];
 ///
-/// let mut scorer = ByCountScorer::new(2, Constant(1.0), Constant(9.0));
+/// let mut scorer = ByCountScorer::new(2..=5, Constant(1.0), Constant(9.0));
 /// let mut rng = SolverRng::seed_from_u64(1);
 /// let context = ScoreContext::new(0, 0.0);
 /// assert_eq!(scorer.score(&problem, &state, &one, context, &mut rng)?, [1.0]);
@@ -62,7 +65,7 @@ pub struct ByCountStats {
 /// ```
 #[derive(Debug, Clone)]
 pub struct ByCountScorer<F, M> {
-    min_candidates: usize,
+    candidates: RangeInclusive<usize>,
     few: F,
     many: M,
     /// Whether `many` answered the last call (it then gets that call's outcomes).
@@ -71,10 +74,10 @@ pub struct ByCountScorer<F, M> {
 }
 
 impl<F: Scorer, M: Scorer> ByCountScorer<F, M> {
-    /// Scores with `many` on calls with at least `min_candidates` SGs, with `few` on the rest.
-    pub fn new(min_candidates: usize, few: F, many: M) -> Self {
+    /// Scores with `many` on calls with a count of SGs in `candidates`, with `few` on the rest.
+    pub fn new(candidates: RangeInclusive<usize>, few: F, many: M) -> Self {
         Self {
-            min_candidates,
+            candidates,
             few,
             many,
             many_last: false,
@@ -87,12 +90,12 @@ impl<F: Scorer, M: Scorer> ByCountScorer<F, M> {
         &self.stats
     }
 
-    /// The scorer of the calls with fewer candidates.
+    /// The scorer of the calls with a candidate count outside the range.
     pub fn few(&self) -> &F {
         &self.few
     }
 
-    /// The scorer of the calls with many candidates.
+    /// The scorer of the calls with a candidate count in the range.
     pub fn many(&self) -> &M {
         &self.many
     }
@@ -112,7 +115,7 @@ impl<F: Scorer, M: Scorer> Scorer for ByCountScorer<F, M> {
         rng: &mut SolverRng,
     ) -> Result<Vec<f64>, StrategyError> {
         self.stats.calls += 1;
-        self.many_last = subgraphs.len() >= self.min_candidates;
+        self.many_last = self.candidates.contains(&subgraphs.len());
         if self.many_last {
             self.stats.many_calls += 1;
             self.many.score(problem, state, subgraphs, context, rng)
@@ -191,26 +194,27 @@ mod tests {
         );
         let one = vec![SubGraph::new(&state, vec![0])];
         let two = vec![one[0].clone(), SubGraph::new(&state, vec![1])];
-        let mut scorer = ByCountScorer::new(2, Counting::new(1.0), Counting::new(9.0));
+        let three = vec![two[0].clone(), two[1].clone(), two[1].clone()];
+        let mut scorer = ByCountScorer::new(2..=2, Counting::new(1.0), Counting::new(9.0));
         let mut rng = SolverRng::seed_from_u64(0);
         let outcome = [SgOutcome {
             subgraph: 0,
             gain: 1.0,
         }];
-        for sgs in [&one, &two, &two, &one] {
+        for sgs in [&one, &two, &three, &two, &one] {
             let ctx = ScoreContext::new(0, 0.0);
             let scores = scorer.score(&problem, &state, sgs, ctx, &mut rng).unwrap();
             assert_eq!(scores.len(), sgs.len());
             assert_eq!(scores[0], if sgs.len() == 2 { 9.0 } else { 1.0 });
             scorer.observe(&problem, &state, sgs, &outcome);
         }
-        assert_eq!((scorer.few().calls, scorer.many().calls), (2, 2));
-        assert_eq!(scorer.few().observed, [1, 1]);
+        assert_eq!((scorer.few().calls, scorer.many().calls), (3, 2));
+        assert_eq!(scorer.few().observed, [1, 3, 1]);
         assert_eq!(scorer.many().observed, [2, 2]);
         assert_eq!(
             scorer.stats(),
             &ByCountStats {
-                calls: 4,
+                calls: 5,
                 many_calls: 2
             }
         );
