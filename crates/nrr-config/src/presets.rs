@@ -51,10 +51,9 @@ pub enum Preset {
     ///
     /// Random scores measured best below a few hundred candidates: the scorer only matters
     /// where an iteration has more SGs than the 16 it takes (here: large instances with short
-    /// tours). At 60 s, 1 thread,
-    /// seeds 1–3 (mean gap), Brussels1: random 1.55 %, learned NSF 1.71 %, potential 1.82 %;
-    /// Flanders1: 1.48 / 1.63 / 1.69 %; Antwerp1 and Ghent1 equal within the seed spread
-    /// (`docs/experiments/2026-12-16-nsf-scorer.md`). Scorers that rank by expected gain keep
+    /// tours). At 60 s, 1 thread, seeds 1–3 (mean gap), Brussels1: random 1.55 %, learned
+    /// NSF 1.71 %, potential 1.82 %; Flanders1: 1.48 / 1.63 / 1.69 %; Antwerp1 and Ghent1 equal
+    /// within the seed spread (`docs/experiments/2026-12-16-nsf-scorer.md`). Scorers that rank by expected gain keep
     /// returning to the same regions; a uniform choice spreads the work.
     NrrHeuristic,
     /// The paper's NRR: savings init, disjoint sweep SGs of the paper's 100 customers,
@@ -104,10 +103,11 @@ pub const NRR_HEURISTIC_SG_MAX_SHARE: f64 = 0.125;
 pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 
 /// Fewest candidate SGs of a call that `nrr-heuristic` scores with the learned delegate
-/// (`delegate-sisr`) instead of random scores (up to [`DELEGATE_MAX_CANDIDATES`]), also the default of a `by-count` scorer. One
-/// thread, seeds 1–3, each beside random of the same seed: where a call has many hundreds to
-/// thousands of candidates of which it takes 16, the delegate won every run: a generated
-/// 100,000-customer instance (~500 candidates) at 60 s, 443.87 M against 443.98 M (−0.025 %);
+/// (`delegate-sisr`) instead of random scores (up to [`DELEGATE_MAX_CANDIDATES`]), also the
+/// default of a `by-count` scorer. One thread, seeds 1–3, each beside random of the same seed:
+/// where a call has many hundreds to thousands of candidates of which it takes 16, the
+/// delegate won every run: a generated 100,000-customer instance (550–599 candidates) at 60 s,
+/// 443.87 M against 443.98 M (−0.025 %; two threads −0.021 %);
 /// a generated 200,000 (~1,000–1,250) at 60 s, 593 s and on two threads, in 13 of 13
 /// settings (−0.011 to −0.024 %). On the 22–125 candidates of Belgium and Italy (Antwerp1 to
 /// Molise) it tied random in most settings and lost beyond the spread in a few (Valle-D-Aosta
