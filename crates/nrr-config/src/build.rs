@@ -78,21 +78,22 @@ impl<'r> Resources<'r> {
     /// `nrr-neural`.
     #[cfg(feature = "neural")]
     fn load_delegate(&self, name: &str) -> Result<nrr_neural::DelegateModel, ConfigError> {
-        use nrr_neural::delegate::BUILT_IN_DELEGATE;
-        let found = (self.find_model)(name)
-            .is_ok_and(|p| nrr_neural::delegate::metadata_file(&p).is_file());
-        if name == BUILT_IN_DELEGATE && !found {
-            return nrr_neural::DelegateModel::built_in(&self.backend).map_err(|e| {
-                ConfigError::Model {
-                    what: "delegate model",
-                    name: name.to_string(),
-                    message: format!("loading the built-in copy: {e}"),
-                }
-            });
+        let fail = |message| ConfigError::Model {
+            what: "delegate model",
+            name: name.to_string(),
+            message,
+        };
+        let found = (self.find_model)(name);
+        let has_file = found
+            .as_ref()
+            .is_ok_and(|p| nrr_neural::metadata_path(p).is_file());
+        if name == nrr_neural::delegate::BUILT_IN_DELEGATE && !has_file {
+            return nrr_neural::DelegateModel::built_in(&self.backend)
+                .map_err(|e| fail(format!("loading the built-in copy: {e}")));
         }
-        self.load("delegate model", name, |path, backend| {
-            nrr_neural::DelegateModel::load(path, backend)
-        })
+        let path = found.map_err(fail)?;
+        nrr_neural::DelegateModel::load(&path, &self.backend)
+            .map_err(|e| fail(format!("loading {}: {e}", path.display())))
     }
 }
 

@@ -35,18 +35,6 @@ pub const DELEGATE_INPUTS: [&str; 1] = ["sg_feat"];
 /// default preset needs no model folder.
 pub const BUILT_IN_DELEGATE: &str = "delegate-sisr";
 
-/// The metadata file that [`DelegateModel::load`] reads for `prefix` (`<prefix>.json`, or
-/// `prefix` itself when it ends in `.json`).
-///
-/// ```
-/// use std::path::Path;
-/// let file = nrr_neural::delegate::metadata_file(Path::new("models/delegate-sisr"));
-/// assert_eq!(file, Path::new("models/delegate-sisr.json"));
-/// ```
-pub fn metadata_file(prefix: &Path) -> std::path::PathBuf {
-    metadata_path(prefix)
-}
-
 const BUILT_IN_JSON: &str = include_str!("../../../models/delegate-sisr.json");
 const BUILT_IN_ONNX: &[u8] = include_bytes!("../../../models/delegate-sisr.onnx");
 

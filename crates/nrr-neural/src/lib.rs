@@ -41,6 +41,7 @@ pub use delegate::{DelegateModel, DelegateParams, DelegateScorer};
 pub use error::{NeuralError, Result};
 pub use model::{
     DECODER_INPUTS, DECODER_OUTPUTS, ENCODER_INPUTS, ENCODER_OUTPUTS, ModelInfo, PomoModel,
+    metadata_path,
 };
 pub use nsf::{NsfModel, NsfParams, NsfScorer};
 pub use recreate::{PomoParams, PomoRecreate, augment8, to_frame, tour_to_solution};

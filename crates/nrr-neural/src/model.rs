@@ -338,8 +338,15 @@ impl PomoModel {
     }
 }
 
-/// `<prefix>.json`, or `prefix` itself when it already ends in `.json`.
-pub(crate) fn metadata_path(prefix: &Path) -> PathBuf {
+/// The metadata file a model's `load(prefix, ..)` reads: `<prefix>.json`, or `prefix` itself
+/// when it already ends in `.json`.
+///
+/// ```
+/// use std::path::Path;
+/// let file = nrr_neural::metadata_path(Path::new("models/delegate-sisr"));
+/// assert_eq!(file, Path::new("models/delegate-sisr.json"));
+/// ```
+pub fn metadata_path(prefix: &Path) -> PathBuf {
     if prefix.extension().is_some_and(|e| e == "json") {
         prefix.to_path_buf()
     } else {
