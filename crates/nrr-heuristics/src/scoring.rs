@@ -5,8 +5,8 @@ use nrr_core::{
     DEPOT, Problem, ScoreContext, Scorer, SolverRng, StrategyError, SubGraph, WorkingSolution,
 };
 use rand::Rng;
+use rustc_hash::FxHashMap;
 use serde::{Deserialize, Serialize};
-use std::collections::HashMap;
 
 /// Uniform random scores in `[0, 1)`: the paper's RR baseline (`scoring_method = "rnd"`).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
@@ -88,8 +88,8 @@ struct SgMemo {
 #[derive(Debug, Clone, Default)]
 pub struct PotentialScorer {
     params: PotentialParams,
-    tours: HashMap<u64, TourMemo>,
-    sgs: HashMap<u64, SgMemo>,
+    tours: FxHashMap<u64, TourMemo>,
+    sgs: FxHashMap<u64, SgMemo>,
 }
 
 /// Parameters of [`PotentialScorer`]: the weights of its terms (selectors standardise scores,
@@ -144,8 +144,8 @@ impl PotentialScorer {
         params.validate()?;
         Ok(Self {
             params,
-            tours: HashMap::new(),
-            sgs: HashMap::new(),
+            tours: FxHashMap::default(),
+            sgs: FxHashMap::default(),
         })
     }
 

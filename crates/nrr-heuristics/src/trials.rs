@@ -4,13 +4,18 @@
 //! that sends the sub-solver where it has not been for longest.
 //!
 //! The memory is fed by [`Scorer::observe`], so it sees every SG a run recreated, whatever
-//! chose it. It costs two `u32` per customer; a call is `O(customers of its SGs)`.
+//! chose it. It costs two `u32` per customer and a few per tour; a call is `O(tours of its
+//! SGs)`: each tour's customers are read again only when the tour is new, or was not in the
+//! previous call's SGs, or its customers were recreated since.
 
 use crate::scoring::{PotentialScorer, standardised_rho};
 use nrr_core::{
-    Problem, ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError, SubGraph, WorkingSolution,
+    Problem, ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError, SubGraph, Tour,
+    WorkingSolution,
 };
 use rand::Rng;
+use rustc_hash::FxHashMap;
+use std::sync::LazyLock;
 
 /// Names of the SG features of [`TrialFeatures::features`], in column order.
 pub const TRIAL_FEATURES: [&str; 15] = [
@@ -32,11 +37,55 @@ pub const TRIAL_FEATURES: [&str; 15] = [
 ];
 
 /// Iterations after which "since" features saturate (their log scale ends at 1 there).
-const SINCE_CAP: f64 = 1000.0;
+const SINCE_CAP: u64 = 1000;
 
-/// `ln(1 + min(d, cap)) / ln(1 + cap)`, in `[0, 1]`.
+/// `ln(1 + min(d, cap)) / ln(1 + cap)` for every `d` up to the cap, in `[0, 1]`.
+static SINCE_SCALE: LazyLock<Vec<f64>> = LazyLock::new(|| {
+    let end = (1.0 + SINCE_CAP as f64).ln();
+    (0..=SINCE_CAP)
+        .map(|d| (1.0 + d as f64).ln() / end)
+        .collect()
+});
+
+/// `ln(1 + min(d, cap)) / ln(1 + cap)`.
 fn since_scale(iterations: u64) -> f64 {
-    (1.0 + (iterations as f64).min(SINCE_CAP)).ln() / (1.0 + SINCE_CAP).ln()
+    SINCE_SCALE[iterations.min(SINCE_CAP) as usize]
+}
+
+/// The trial history of one customer.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, PartialOrd, Ord)]
+struct Marks {
+    /// `1 +` the iteration of its last recreation, 0 if never.
+    tried: u32,
+    /// `1 +` the iteration of its last recreation that gained, 0 if none.
+    gained: u32,
+}
+
+/// The distinct [`Marks`] of one tour's customers, with their counts, and the
+/// [`TrialFeatures::features`] call that last saw the tour.
+#[derive(Debug, Clone, Default)]
+struct TourMarks {
+    seen: u64,
+    marks: Vec<(Marks, u32)>,
+}
+
+impl TourMarks {
+    /// Recounts the marks of `tour`'s customers.
+    fn recount(&mut self, customers: &[Marks], tour: &Tour) {
+        self.marks.clear();
+        let mut all: Vec<Marks> = tour
+            .customers()
+            .iter()
+            .map(|&c| customers[c as usize])
+            .collect();
+        all.sort_unstable();
+        for m in all {
+            match self.marks.last_mut() {
+                Some((last, count)) if *last == m => *count += 1,
+                _ => self.marks.push((m, 1)),
+            }
+        }
+    }
 }
 
 /// The trial history of every customer and the potential scorer's memories, turned into one
@@ -53,15 +102,24 @@ fn since_scale(iterations: u64) -> f64 {
 ///   `tried_last`: share recreated in the previous call; `since_gain`: the same scale since
 ///   their last recreation that gained (1 if none); `gained_last`: share of the customers
 ///   tried before whose last recreation gained.
+///
+/// [`observe`](Self::observe) is to be given the state and SGs of the last `features` call
+/// (the engine's order): the marks it sets are counted into the tours of that state. An
+/// `observe` with no `features` call since the last one (a fallback scorer that did not
+/// answer the call) drops every tour's count, so that the next call counts afresh.
 #[derive(Debug, Clone, Default)]
 pub struct TrialFeatures {
     signals: PotentialScorer,
-    /// `1 +` the iteration of each customer's last recreation, 0 if never (depot included).
-    last_tried: Vec<u32>,
-    /// `1 +` the iteration of each customer's last recreation that gained, 0 if none.
-    last_gain: Vec<u32>,
+    /// The marks of every node (the depot's unused).
+    customers: Vec<Marks>,
+    /// The marks of the tours of the recent calls' SGs, by tour key.
+    tours: FxHashMap<u64, TourMarks>,
     /// The iteration of the last [`features`](Self::features) call.
     iteration: u64,
+    /// How many `features` calls were made (`TourMarks::seen` counts in them).
+    calls: u64,
+    /// Whether no `observe` came since the last `features` call.
+    observable: bool,
 }
 
 impl TrialFeatures {
@@ -80,11 +138,13 @@ impl TrialFeatures {
         context: ScoreContext,
     ) -> Vec<f32> {
         let nodes = problem.instance().num_customers() + 1;
-        if self.last_tried.len() != nodes {
-            self.last_tried = vec![0; nodes];
-            self.last_gain = vec![0; nodes];
+        if self.customers.len() != nodes {
+            self.customers = vec![Marks::default(); nodes];
+            self.tours.clear();
         }
         self.iteration = context.iteration;
+        self.calls += 1;
+        self.observable = true;
         let signals = self
             .signals
             .signals(problem, state, subgraphs, context.iteration);
@@ -102,28 +162,35 @@ impl TrialFeatures {
                 since_scale(now.saturating_sub(u64::from(mark - 1)))
             }
         };
+        let calls = self.calls;
         let mut rows = Vec::with_capacity(subgraphs.len() * TRIAL_FEATURES.len());
         for ((g, s), z) in subgraphs.iter().zip(&signals).zip(&rho_z) {
             let (mut cost, mut load) = (0.0, 0u64);
-            let (mut never, mut since_tried, mut last, mut since_gain) = (0usize, 0.0, 0usize, 0.0);
-            let (mut tried, mut gained) = (0usize, 0usize);
+            let (mut never, mut since_tried, mut last, mut since_gain) = (0u32, 0.0, 0u32, 0.0);
+            let (mut tried, mut gained) = (0u32, 0u32);
             for &t in g.tours() {
                 let tour = state.tour(t);
                 cost += tour.cost();
                 load += tour.load();
-                for &c in tour.customers() {
-                    let (tr, ga) = (self.last_tried[c as usize], self.last_gain[c as usize]);
-                    since_tried += since(tr);
-                    since_gain += since(ga);
-                    if tr == 0 {
-                        never += 1;
+                let entry = self.tours.entry(tour.key()).or_default();
+                // Valid if the tour was in this call's or the previous call's SGs: its
+                // customers' marks changed since only through `observe`, which recounts.
+                if entry.seen == 0 || entry.seen + 1 < calls {
+                    entry.recount(&self.customers, tour);
+                }
+                entry.seen = calls;
+                for &(m, n) in &entry.marks {
+                    since_tried += f64::from(n) * since(m.tried);
+                    since_gain += f64::from(n) * since(m.gained);
+                    if m.tried == 0 {
+                        never += n;
                     } else {
-                        tried += 1;
-                        if u64::from(tr) == now {
-                            last += 1;
+                        tried += n;
+                        if u64::from(m.tried) == now {
+                            last += n;
                         }
-                        if ga == tr {
-                            gained += 1;
+                        if m.gained == m.tried {
+                            gained += n;
                         }
                     }
                 }
@@ -140,17 +207,21 @@ impl TrialFeatures {
                 s.fresh_share,
                 s.staleness,
                 s.mean_age.ln_1p() / 5.0,
-                never as f64 / customers,
+                f64::from(never) / customers,
                 since_tried / customers,
-                last as f64 / customers,
+                f64::from(last) / customers,
                 since_gain / customers,
                 if tried > 0 {
-                    gained as f64 / tried as f64
+                    f64::from(gained) / f64::from(tried)
                 } else {
                     0.0
                 },
             ];
             rows.extend(row.iter().map(|&v| v as f32));
+        }
+        if self.tours.len() > 2 * state.tours().len() + 1024 {
+            // Entries not seen in this call are recounted on their next use anyway.
+            self.tours.retain(|_, e| e.seen == calls);
         }
         rows
     }
@@ -163,18 +234,25 @@ impl TrialFeatures {
         outcomes: &[SgOutcome],
     ) {
         let mark = u32::try_from(self.iteration + 1).unwrap_or(u32::MAX);
+        if !std::mem::take(&mut self.observable) {
+            self.tours.clear();
+        }
         for o in outcomes {
             let Some(g) = subgraphs.get(o.subgraph) else {
                 continue;
             };
             for &t in g.tours() {
-                for &c in state.tour(t).customers() {
-                    if let Some(slot) = self.last_tried.get_mut(c as usize) {
-                        *slot = mark;
+                let tour = state.tour(t);
+                for &c in tour.customers() {
+                    if let Some(slot) = self.customers.get_mut(c as usize) {
+                        slot.tried = mark;
                         if o.gain > 0.0 {
-                            self.last_gain[c as usize] = mark;
+                            slot.gained = mark;
                         }
                     }
+                }
+                if let Some(entry) = self.tours.get_mut(&tour.key()) {
+                    entry.recount(&self.customers, tour);
                 }
             }
         }
@@ -230,6 +308,7 @@ mod tests {
     use nalgebra::Point2;
     use nrr_core::{Instance, Metric, Solution};
     use rand::SeedableRng;
+    use rand::seq::SliceRandom;
 
     /// Four tours of two customers each; SG `i` holds tour `i`.
     fn setup() -> (Problem, WorkingSolution, Vec<SubGraph>) {
@@ -287,6 +366,94 @@ mod tests {
         let rows = f.features(&problem, &state, &sgs, ScoreContext::new(11, 0.6));
         assert_eq!(column(&rows, "tried_last"), vec![0.0; 4]);
         assert!(column(&rows, "since_tried")[0] > since[0]);
+    }
+
+    /// Features of a memory whose tour counts were dropped: counted from every customer.
+    fn counted_afresh(
+        f: &TrialFeatures,
+        problem: &Problem,
+        state: &WorkingSolution,
+        sgs: &[SubGraph],
+        context: ScoreContext,
+    ) -> Vec<f32> {
+        let mut fresh = f.clone();
+        fresh.tours.clear();
+        fresh.features(problem, state, sgs, context)
+    }
+
+    #[test]
+    fn kept_tour_counts_give_the_features_of_a_fresh_count() {
+        // 40 customers on a line, 10 tours of 4; SGs of two neighbouring tours.
+        let coords = (0..41).map(|i| Point2::new(f64::from(i), 0.0)).collect();
+        let mut demands = vec![1; 41];
+        demands[0] = 0;
+        let inst = Instance::new("line", coords, demands, 8, Metric::Euclidean).unwrap();
+        let tours: Vec<Vec<u32>> = (0..10).map(|t| (4 * t + 1..=4 * t + 4).collect()).collect();
+        let start = WorkingSolution::from_solution(&inst, &Solution::new(tours));
+        let problem = Problem::new(inst.clone());
+        let mut state = start.clone();
+        let mut rng = SolverRng::seed_from_u64(4);
+        let mut f = TrialFeatures::new();
+        for iteration in 0..300 {
+            let n = state.tours().len();
+            let sgs: Vec<SubGraph> = (0..n)
+                .map(|t| SubGraph::new(&state, vec![t, (t + 1) % n]))
+                .collect();
+            let context = ScoreContext::new(iteration, iteration as f64 / 300.0);
+            let expected = counted_afresh(&f, &problem, &state, &sgs, context);
+            assert_eq!(f.features(&problem, &state, &sgs, context), expected);
+            // Recreate one or two SGs: shuffle their customers into new tours of at most 8.
+            let chosen: Vec<usize> = (0..rng.random_range(1..3))
+                .map(|_| rng.random_range(0..n))
+                .collect();
+            let outcomes: Vec<SgOutcome> = chosen
+                .iter()
+                .map(|&subgraph| SgOutcome {
+                    subgraph,
+                    gain: f64::from(rng.random_range(-1..2)),
+                })
+                .collect();
+            f.observe(&state, &sgs, &outcomes);
+            let g = &sgs[chosen[0]];
+            let mut customers: Vec<u32> = g
+                .tours()
+                .iter()
+                .flat_map(|&t| state.tour(t).customers().to_vec())
+                .collect();
+            customers.shuffle(&mut rng);
+            match rng.random_range(0..10) {
+                // A restart from the start: its tours come back with their customers' new marks.
+                0 => state = start.clone(),
+                1..6 => {
+                    let routes = customers.chunks(4).map(<[u32]>::to_vec).collect();
+                    state.replace(&inst, g.tours(), routes);
+                }
+                _ => {} // rejected
+            }
+        }
+        // An observe without a features call (a fallback that did not answer) drops the counts.
+        let n = state.tours().len();
+        let sgs: Vec<SubGraph> = (0..n).map(|t| SubGraph::new(&state, vec![t])).collect();
+        // Tours that are in no earlier state: customers 1, 11, 21, 31 and so on.
+        let crossed: Vec<Vec<u32>> = (1..=10).map(|c| vec![c, c + 10, c + 20, c + 30]).collect();
+        let crossed = WorkingSolution::from_solution(&inst, &Solution::new(crossed));
+        let other: Vec<SubGraph> = (0..10).map(|t| SubGraph::new(&crossed, vec![t])).collect();
+        let context = ScoreContext::new(300, 1.0);
+        f.features(&problem, &state, &sgs, context);
+        let done = [SgOutcome {
+            subgraph: 0,
+            gain: 1.0,
+        }];
+        f.observe(&state, &sgs, &done);
+        let all: Vec<SgOutcome> = (0..10)
+            .map(|subgraph| SgOutcome {
+                subgraph,
+                gain: 1.0,
+            })
+            .collect();
+        f.observe(&crossed, &other, &all);
+        let expected = counted_afresh(&f, &problem, &state, &sgs, context);
+        assert_eq!(f.features(&problem, &state, &sgs, context), expected);
     }
 
     #[test]

@@ -8,8 +8,9 @@
 # delegate-NAME, a model tried on the way), either with `+xW` for exploration W and/or `+oM`
 # for the online correction with a memory of M calls (`search.scorer.online_memory`); any
 # scorer with `+sK` to recreate K SGs a call (`search.selector.max`, preset 16) and/or `+tT`
-# for SGs of at least T tours (`search.subgraphs.min_tours`, preset 16). Threads: $THREADS
-# (default 1).
+# for SGs of at least T tours (`search.subgraphs.min_tours`, preset 16); `preset+mM` for the
+# preset's delegate up to M candidate SGs (`search.scorer.max_candidates`, preset 1,500).
+# Threads: $THREADS (default 1).
 # Run from the repository root.
 nrr=$1; inst=$2; scorer=$3; seed=$4; budget=$5; out=$6
 D=../shared/data; GEN=${GEN:-/tmp/nrr-gen}
@@ -33,6 +34,7 @@ for o in "${opts[@]}"; do
     o*) SC+=(--set "search.scorer.online_memory=${o#o}") ;;
     s*) SC+=(--set "search.selector.max=${o#s}") ;;
     t*) SC+=(--set "search.subgraphs.min_tours=${o#t}") ;;
+    m*) SC+=(--set "search.scorer.max_candidates=${o#m}") ;;
   esac
 done
 line=$(RAYON_NUM_THREADS=${THREADS:-1} "$nrr" solve "$f" --method nrr-heuristic "${SC[@]}" \
