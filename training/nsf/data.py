@@ -16,7 +16,7 @@ SG_FEATURES = [
 
 # `meta[3]` of `nrr sg-data` (the run's scorer kind; `--drive` before 2026-12-20): the scorer
 # that chose the SGs of the labelled run (`by-count`: nrr-heuristic's own since 2026-12-24,
-# the learned delegate on calls with 300 to 1,500 candidate SGs, random on the others).
+# the learned delegate on calls with 300 to 10,000 candidate SGs, random on the others).
 DRIVES = ["random", "potential", "nsf", "by-count"]
 # `meta[4]` of `nrr sg-data` (the run's recreate kind; `--recreate` before 2026-12-20): the
 # recreate step whose gains are the labels.

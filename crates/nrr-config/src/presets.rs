@@ -33,7 +33,7 @@ pub enum Preset {
     /// adjacency SGs (tours grouped by the near-neighbour links between them, cut by the sweep's
     /// rule: 200 customers, at least 16 tours up to 1/8 of the customers; one partition kept
     /// for `⌈n / 50,000⌉` iterations, `NRR_HEURISTIC_SG_KEEP_PARTITION_PER`), random scores
-    /// outside 300–1,500 candidate SGs and the learned delegate's within
+    /// outside 300–10,000 candidate SGs and the learned delegate's within
     /// ([`DELEGATE_MIN_CANDIDATES`], [`DELEGATE_MAX_CANDIDATES`]; with the feature `neural`),
     /// disjoint selection (16), simulated annealing; the sub-solver's temperatures cool over
     /// the run (`NRR_HEURISTIC_RUN_COOLING`), its ruins grow on long tours
@@ -116,14 +116,15 @@ pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 pub const DELEGATE_MIN_CANDIDATES: usize = 300;
 
 /// Most candidate SGs of a call that `nrr-heuristic` scores with the learned delegate, also
-/// the default of a `by-count` scorer. Its features cost time in proportion to the customers
-/// of the candidates, so its share of the run grows with the instance while an iteration's
-/// work does not: on two threads 2.2 % at 100,000 customers (~550–600 candidates), 4.2 % at
-/// 200,000 (~1,000–1,250), and at 1,000,000 (~5,000) 27 % of a 240 s run, which then did
-/// 459 iterations instead of random's 664 and ended no lower (4,617,936,522 against
-/// 4,617,920,909, seed 1). Above this count the run is random's
-/// (`docs/experiments/2026-12-23-learned-delegate.md`, session 34).
-pub const DELEGATE_MAX_CANDIDATES: usize = 1500;
+/// the default of a `by-count` scorer. Its features cost a hash look-up per tour of the
+/// candidates (customers are read again only for tours new or recreated since the last
+/// call), so its share of the run still grows with the instance while an iteration's work
+/// does not. Two threads, 240 s, seeds 1–2, beside random: 500,000 customers 2,325,977,090
+/// against 2,326,277,790 (−0.013 %, scoring 5.9 % of the run) and 1,000,000 (~5,000
+/// candidates) 4,617,469,478 against 4,617,870,780 (−0.009 %, 9.5 %); every delegate run
+/// below every random run. Twice the largest count measured; above it the run is random's
+/// (`docs/experiments/2026-12-23-learned-delegate.md`, session 35).
+pub const DELEGATE_MAX_CANDIDATES: usize = 10_000;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
