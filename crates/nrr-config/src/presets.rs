@@ -119,9 +119,9 @@ pub const DELEGATE_MIN_CANDIDATES: usize = 300;
 /// the default of a `by-count` scorer. Its features cost a hash look-up per tour of the
 /// candidates (customers are read again only for tours new or recreated since the last
 /// call), so its share of the run still grows with the instance while an iteration's work
-/// does not. Two threads, 240 s, seeds 1–2, beside random: 500,000 customers 2,325,977,090
-/// against 2,326,277,790 (−0.013 %, scoring 5.9 % of the run) and 1,000,000 (~5,000
-/// candidates) 4,617,469,478 against 4,617,870,780 (−0.009 %, 9.5 %); every delegate run
+/// does not. Two threads, 240 s, seeds 1–3, beside random: 500,000 customers 2,325,963,040
+/// against 2,326,270,931 (−0.013 %, scoring 6 % of the run) and 1,000,000 (~5,000
+/// candidates) 4,617,481,939 against 4,617,858,975 (−0.008 %, 10 %); every delegate run
 /// below every random run. Twice the largest count measured; above it the run is random's
 /// (`docs/experiments/2026-12-23-learned-delegate.md`, session 35).
 pub const DELEGATE_MAX_CANDIDATES: usize = 10_000;
