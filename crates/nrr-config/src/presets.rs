@@ -109,7 +109,8 @@ pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 /// delegate won every run: a generated 100,000-customer instance (550–599 candidates) at 60 s,
 /// 443.87 M against 443.98 M (−0.025 %; two threads −0.021 %);
 /// a generated 200,000 (~1,000–1,250) at 60 s, 593 s and on two threads, in 13 of 13
-/// settings (−0.011 to −0.024 %). On the 22–125 candidates of Belgium and Italy (Antwerp1 to
+/// settings (−0.011 to −0.024 %; one later two-thread run at 593 s, seed 1: +0.003 %). On
+/// the 22–125 candidates of Belgium and Italy (Antwerp1 to
 /// Molise) it tied random in most settings and lost beyond the spread in a few (Valle-D-Aosta
 /// +0.034 % on two threads), so below this count the run is exactly the random-score run
 /// (`docs/experiments/2026-12-23-learned-delegate.md`).
