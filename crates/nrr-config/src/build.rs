@@ -64,12 +64,24 @@ impl<'r> Resources<'r> {
         name: &str,
         load: impl Fn(&std::path::Path, &nrr_neural::Backend) -> nrr_neural::Result<T>,
     ) -> Result<T, ConfigError> {
+        self.load_found(what, name, (self.find_model)(name), load)
+    }
+
+    /// Loads the model `name` with `load` on the backend from what the finder answered.
+    #[cfg(feature = "neural")]
+    fn load_found<T>(
+        &self,
+        what: &'static str,
+        name: &str,
+        found: Result<PathBuf, String>,
+        load: impl Fn(&std::path::Path, &nrr_neural::Backend) -> nrr_neural::Result<T>,
+    ) -> Result<T, ConfigError> {
         let fail = |message| ConfigError::Model {
             what,
             name: name.to_string(),
             message,
         };
-        let path = (self.find_model)(name).map_err(fail)?;
+        let path = found.map_err(fail)?;
         load(&path, &self.backend).map_err(|e| fail(format!("loading {}: {e}", path.display())))
     }
 
@@ -78,22 +90,23 @@ impl<'r> Resources<'r> {
     /// `nrr-neural`.
     #[cfg(feature = "neural")]
     fn load_delegate(&self, name: &str) -> Result<nrr_neural::DelegateModel, ConfigError> {
-        let fail = |message| ConfigError::Model {
-            what: "delegate model",
-            name: name.to_string(),
-            message,
-        };
+        const WHAT: &str = "delegate model";
         let found = (self.find_model)(name);
         let has_file = found
             .as_ref()
             .is_ok_and(|p| nrr_neural::metadata_path(p).is_file());
         if name == nrr_neural::delegate::BUILT_IN_DELEGATE && !has_file {
-            return nrr_neural::DelegateModel::built_in(&self.backend)
-                .map_err(|e| fail(format!("loading the built-in copy: {e}")));
+            return nrr_neural::DelegateModel::built_in(&self.backend).map_err(|e| {
+                ConfigError::Model {
+                    what: WHAT,
+                    name: name.to_string(),
+                    message: format!("loading the built-in copy: {e}"),
+                }
+            });
         }
-        let path = found.map_err(fail)?;
-        nrr_neural::DelegateModel::load(&path, &self.backend)
-            .map_err(|e| fail(format!("loading {}: {e}", path.display())))
+        self.load_found(WHAT, name, found, |path, backend| {
+            nrr_neural::DelegateModel::load(path, backend)
+        })
     }
 }
 

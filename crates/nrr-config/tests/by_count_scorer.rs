@@ -74,21 +74,21 @@ fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
     let mut config = config;
     config.set("search.scorer.many.kind", "potential").unwrap();
     assert!(!config.uses_models());
-    let e = config
-        .set("search.scorer.min_candidates", "0")
-        .expect_err("0 is refused");
-    assert!(
-        e.to_string()
-            .contains("search.scorer.min_candidates: must be at least 1"),
-        "{e}"
+    let refused = |config: &mut SolverConfig, key: &str, value: &str, message: &str| {
+        let e = config.set(key, value).expect_err("refused");
+        assert!(e.to_string().contains(message), "{e}");
+    };
+    refused(
+        &mut config,
+        "search.scorer.min_candidates",
+        "0",
+        "search.scorer.min_candidates: must be at least 1",
     );
-    let e = config
-        .set("search.scorer.max_candidates", "299")
-        .expect_err("below the minimum");
-    assert!(
-        e.to_string()
-            .contains("search.scorer.max_candidates: must be at least 300"),
-        "{e}"
+    refused(
+        &mut config,
+        "search.scorer.max_candidates",
+        "299",
+        "search.scorer.max_candidates: must be at least 300",
     );
     // A key the random scorer does not have is refused, not dropped (in `set` and in a file).
     let e = config
