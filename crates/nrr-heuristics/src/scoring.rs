@@ -82,13 +82,18 @@ struct SgMemo {
 /// Default weights: `w_geo = 1`, `w_mix = 1`, `w_stale = 1`, `w_slack = 0.5`,
 /// `w_noise = 0.5`. Selectors standardise scores, so only their ratios matter.
 ///
-/// Cost per call: one hash look-up per tour (`O(T)`, plus `O(len)` the first time a tour is
-/// seen, to compute `r_t`) and `O(|g|)` tours per SG; memories are pruned when they outgrow
-/// the current solution.
+/// Cost per call: one pass over the tours in the order of the solution (`O(T)`; a hash
+/// look-up only for a tour not at its previous call's position, plus `O(len)` the first time
+/// a tour is seen, to compute `r_t`) and `O(|g|)` tours per SG; memories are pruned when they
+/// outgrow the current solution.
 #[derive(Debug, Clone, Default)]
 pub struct PotentialScorer {
     params: PotentialParams,
-    tours: FxHashMap<u64, TourMemo>,
+    /// The memory of the tour at each position of the last call's solution, with its key
+    /// (positions change only where tours were replaced, see [`WorkingSolution::replace`]).
+    placed: Vec<(u64, TourMemo)>,
+    /// The memories of the tours seen before that are at no position of the last call.
+    spare: FxHashMap<u64, TourMemo>,
     sgs: FxHashMap<u64, SgMemo>,
 }
 
@@ -144,7 +149,8 @@ impl PotentialScorer {
         params.validate()?;
         Ok(Self {
             params,
-            tours: FxHashMap::default(),
+            placed: Vec::new(),
+            spare: FxHashMap::default(),
             sgs: FxHashMap::default(),
         })
     }
@@ -162,19 +168,35 @@ impl PotentialScorer {
         iteration: u64,
     ) -> Vec<TourInfo> {
         let inst = problem.instance();
+        let tours = state.tours();
+        // The memories whose position now holds another tour, or none, wait by key.
+        for (t, &(key, memo)) in self.placed.iter().enumerate() {
+            if tours.get(t).is_none_or(|tour| tour.key() != key) {
+                self.spare.insert(key, memo);
+            }
+        }
+        self.placed.truncate(tours.len());
         let mut new = Vec::new();
-        let mut info = Vec::with_capacity(state.tours().len());
-        for (t, tour) in state.tours().iter().enumerate() {
-            let memo = self.tours.entry(tour.key()).or_insert_with(|| {
-                new.push(t);
-                let sum: f64 = tour.customers().iter().map(|&c| inst.dist(DEPOT, c)).sum();
-                TourMemo {
-                    radial: 2.0 * sum / tour.len().max(1) as f64,
-                    first_seen: Some(iteration),
-                    born: iteration,
-                    last_seen: iteration,
+        let mut info = Vec::with_capacity(tours.len());
+        for (t, tour) in tours.iter().enumerate() {
+            let key = tour.key();
+            if self.placed.get(t).is_none_or(|&(k, _)| k != key) {
+                let memo = self.spare.remove(&key).unwrap_or_else(|| {
+                    new.push(t);
+                    let sum: f64 = tour.customers().iter().map(|&c| inst.dist(DEPOT, c)).sum();
+                    TourMemo {
+                        radial: 2.0 * sum / tour.len().max(1) as f64,
+                        first_seen: Some(iteration),
+                        born: iteration,
+                        last_seen: iteration,
+                    }
+                });
+                match self.placed.get_mut(t) {
+                    Some(slot) => *slot = (key, memo),
+                    None => self.placed.push((key, memo)),
                 }
-            });
+            }
+            let memo = &mut self.placed[t].1;
             memo.last_seen = iteration;
             let fresh = memo
                 .first_seen
@@ -186,17 +208,16 @@ impl PotentialScorer {
             });
         }
         // Mostly new tours: a start or restart solution, not a local change.
-        if 2 * new.len() > state.tours().len() {
+        if 2 * new.len() > tours.len() {
             for t in new {
-                if let Some(m) = self.tours.get_mut(&state.tour(t).key()) {
-                    m.first_seen = None;
-                }
+                self.placed[t].1.first_seen = None;
                 info[t].fresh = false;
             }
         }
-        if self.tours.len() > 4 * state.tours().len() + 1024 {
+        if self.placed.len() + self.spare.len() > 4 * tours.len() + 1024 {
+            // Every placed memory was seen in this call.
             let keep = 4 * self.params.fresh_window.max(10);
-            self.tours.retain(|_, m| m.last_seen + keep >= iteration);
+            self.spare.retain(|_, m| m.last_seen + keep >= iteration);
         }
         info
     }
@@ -440,6 +461,59 @@ mod tests {
             .score(&problem, &state, &sgs, ctx(10), &mut rng)
             .unwrap();
         assert_eq!(s, vec![0.0, 0.0, 0.0]);
+    }
+
+    #[test]
+    fn memories_follow_tours_not_their_positions() {
+        // 40 customers on a line, 10 tours of 4; SGs of two neighbouring tours. One scorer
+        // sees the solution as it evolves, the other the same tours in reverse order.
+        let coords = (0..41).map(|i| Point2::new(f64::from(i), 1.0)).collect();
+        let mut demands = vec![1; 41];
+        demands[0] = 0;
+        let inst = Instance::new("line", coords, demands, 8, Metric::Euclidean).unwrap();
+        let tours: Vec<Vec<u32>> = (0..10).map(|t| (4 * t + 1..=4 * t + 4).collect()).collect();
+        let start = WorkingSolution::from_solution(&inst, &Solution::new(tours));
+        let problem = Problem::new(inst.clone());
+        let mut state = start.clone();
+        let mut rng = SolverRng::seed_from_u64(5);
+        let (mut forward, mut backward) = (PotentialScorer::default(), PotentialScorer::default());
+        for iteration in 0..300 {
+            let n = state.tours().len();
+            let pairs: Vec<[usize; 2]> = (0..n).map(|t| [t, (t + 1) % n]).collect();
+            let sgs: Vec<SubGraph> = pairs
+                .iter()
+                .map(|p| SubGraph::new(&state, p.to_vec()))
+                .collect();
+            let routes = state.tours().iter().rev().map(|t| t.customers().to_vec());
+            let reversed = WorkingSolution::from_solution(&inst, &Solution::new(routes.collect()));
+            let reversed_sgs: Vec<SubGraph> = pairs
+                .iter()
+                .map(|p| SubGraph::new(&reversed, p.iter().map(|&t| n - 1 - t).collect()))
+                .collect();
+            assert_eq!(
+                forward.signals(&problem, &state, &sgs, iteration),
+                backward.signals(&problem, &reversed, &reversed_sgs, iteration),
+                "iteration {iteration}"
+            );
+            // Recreate one SG as tours of 1 to 4 customers, keep the solution, or restart.
+            let g = &sgs[rng.random_range(0..n)];
+            let mut customers: Vec<u32> = g
+                .tours()
+                .iter()
+                .flat_map(|&t| state.tour(t).customers().to_vec())
+                .collect();
+            let shift = rng.random_range(0..customers.len());
+            customers.rotate_left(shift);
+            match rng.random_range(0..10) {
+                0 => state = start.clone(),
+                1..6 => {
+                    let size = rng.random_range(1..5);
+                    let routes = customers.chunks(size).map(<[u32]>::to_vec).collect();
+                    state.replace(&inst, g.tours(), routes);
+                }
+                _ => {}
+            }
+        }
     }
 
     #[test]

@@ -14,7 +14,7 @@ use nrr_core::{
     WorkingSolution,
 };
 use rand::Rng;
-use rustc_hash::FxHashMap;
+use smallvec::SmallVec;
 use std::sync::LazyLock;
 
 /// Names of the SG features of [`TrialFeatures::features`], in column order.
@@ -61,17 +61,21 @@ struct Marks {
     gained: u32,
 }
 
-/// The distinct [`Marks`] of one tour's customers, with their counts, and the
-/// [`TrialFeatures::features`] call that last saw the tour.
+/// The distinct [`Marks`] of one tour's customers, with their counts, the tour's key and the
+/// [`TrialFeatures::features`] call that last saw the tour. A tour's customers were mostly
+/// recreated together, so it mostly has one or two distinct marks: those are kept inline,
+/// beside the key (a call reads every candidate's tours; one cache miss per tour, not two).
 #[derive(Debug, Clone, Default)]
 struct TourMarks {
+    key: u64,
     seen: u64,
-    marks: Vec<(Marks, u32)>,
+    marks: SmallVec<[(Marks, u32); 2]>,
 }
 
 impl TourMarks {
     /// Recounts the marks of `tour`'s customers.
     fn recount(&mut self, customers: &[Marks], tour: &Tour) {
+        self.key = tour.key();
         self.marks.clear();
         let mut all: Vec<Marks> = tour
             .customers()
@@ -112,8 +116,9 @@ pub struct TrialFeatures {
     signals: PotentialScorer,
     /// The marks of every node (the depot's unused).
     customers: Vec<Marks>,
-    /// The marks of the tours of the recent calls' SGs, by tour key.
-    tours: FxHashMap<u64, TourMarks>,
+    /// The marks of the tours of the recent calls' SGs, by tour position (positions change
+    /// only where tours were replaced, see [`WorkingSolution::replace`]).
+    tours: Vec<TourMarks>,
     /// The iteration of the last [`features`](Self::features) call.
     iteration: u64,
     /// How many `features` calls were made (`TourMarks::seen` counts in them).
@@ -142,6 +147,8 @@ impl TrialFeatures {
             self.customers = vec![Marks::default(); nodes];
             self.tours.clear();
         }
+        self.tours
+            .resize_with(state.tours().len(), TourMarks::default);
         self.iteration = context.iteration;
         self.calls += 1;
         self.observable = true;
@@ -172,10 +179,11 @@ impl TrialFeatures {
                 let tour = state.tour(t);
                 cost += tour.cost();
                 load += tour.load();
-                let entry = self.tours.entry(tour.key()).or_default();
-                // Valid if the tour was in this call's or the previous call's SGs: its
-                // customers' marks changed since only through `observe`, which recounts.
-                if entry.seen == 0 || entry.seen + 1 < calls {
+                let entry = &mut self.tours[t];
+                // Valid if this tour was at this position in this call's or the previous
+                // call's SGs: its customers' marks changed since only through `observe`,
+                // which recounts.
+                if entry.seen == 0 || entry.seen + 1 < calls || entry.key != tour.key() {
                     entry.recount(&self.customers, tour);
                 }
                 entry.seen = calls;
@@ -219,10 +227,6 @@ impl TrialFeatures {
             ];
             rows.extend(row.iter().map(|&v| v as f32));
         }
-        if self.tours.len() > 2 * state.tours().len() + 1024 {
-            // Entries not seen in this call are recounted on their next use anyway.
-            self.tours.retain(|_, e| e.seen == calls);
-        }
         rows
     }
 
@@ -251,7 +255,9 @@ impl TrialFeatures {
                         }
                     }
                 }
-                if let Some(entry) = self.tours.get_mut(&tour.key()) {
+                if let Some(entry) = self.tours.get_mut(t)
+                    && entry.key == tour.key()
+                {
                     entry.recount(&self.customers, tour);
                 }
             }

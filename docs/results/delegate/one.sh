@@ -9,7 +9,7 @@
 # for the online correction with a memory of M calls (`search.scorer.online_memory`); any
 # scorer with `+sK` to recreate K SGs a call (`search.selector.max`, preset 16) and/or `+tT`
 # for SGs of at least T tours (`search.subgraphs.min_tours`, preset 16); `preset+mM` for the
-# preset's delegate up to M candidate SGs (`search.scorer.max_candidates`, preset 1,500).
+# preset's delegate up to M candidate SGs (`search.scorer.max_candidates`, preset 10,000).
 # Threads: $THREADS (default 1).
 # Run from the repository root.
 nrr=$1; inst=$2; scorer=$3; seed=$4; budget=$5; out=$6
