@@ -41,10 +41,14 @@ struct TourMemo {
     last_seen: u64,
 }
 
-/// What one call of the potential scorer knows about a tour of the current solution.
+/// What one call of the potential scorer knows about a tour of the current solution (read in
+/// the solution's order, so that the pass over the SGs reads this, not the tours).
 #[derive(Debug, Clone, Copy)]
 struct TourInfo {
     radial: f64,
+    cost: f64,
+    load: u64,
+    len: usize,
     fresh: bool,
     born: u64,
 }
@@ -203,6 +207,9 @@ impl PotentialScorer {
                 .is_some_and(|f| iteration < f + self.params.fresh_window);
             info.push(TourInfo {
                 radial: memo.radial,
+                cost: tour.cost(),
+                load: tour.load(),
+                len: tour.len(),
                 fresh,
                 born: memo.born,
             });
@@ -259,14 +266,14 @@ impl PotentialScorer {
                 let (mut cost, mut radial, mut fresh, mut load) = (0.0, 0.0, 0usize, 0u64);
                 let mut age = 0.0;
                 for &t in g.tours() {
-                    let tour = state.tour(t);
-                    cost += tour.cost();
-                    radial += info[t].radial;
-                    load += tour.load();
-                    if info[t].fresh {
-                        fresh += tour.len();
+                    let tour = &info[t];
+                    cost += tour.cost;
+                    radial += tour.radial;
+                    load += tour.load;
+                    if tour.fresh {
+                        fresh += tour.len;
                     }
-                    age += tour.len() as f64 * iteration.saturating_sub(info[t].born) as f64;
+                    age += tour.len as f64 * iteration.saturating_sub(tour.born) as f64;
                 }
                 let rho = if radial > 0.0 { cost / radial } else { 1.0 };
                 let customers = g.num_customers().max(1) as f64;

@@ -4,9 +4,9 @@
 //! that sends the sub-solver where it has not been for longest.
 //!
 //! The memory is fed by [`Scorer::observe`], so it sees every SG a run recreated, whatever
-//! chose it. It costs two `u32` per customer and a few per tour; a call is `O(tours of its
-//! SGs)`: each tour's customers are read again only when the tour is new, or was not in the
-//! previous call's SGs, or its customers were recreated since.
+//! chose it. It costs two `u32` per customer and a few per tour; a call is one pass over the
+//! tours in the order of the solution and one over the SGs' tours: each tour's customers are
+//! read again only when the tour is new or moved, or its customers were recreated since.
 
 use crate::scoring::{PotentialScorer, standardised_rho};
 use nrr_core::{
@@ -61,21 +61,32 @@ struct Marks {
     gained: u32,
 }
 
-/// The distinct [`Marks`] of one tour's customers, with their counts, the tour's key and the
-/// [`TrialFeatures::features`] call that last saw the tour. A tour's customers were mostly
-/// recreated together, so it mostly has one or two distinct marks: those are kept inline,
-/// beside the key (a call reads every candidate's tours; one cache miss per tour, not two).
+/// The distinct [`Marks`] of one tour's customers, with their counts, and the key of the tour
+/// they were counted for (`None` before the first count). A tour's customers were mostly
+/// recreated together, so it mostly has one or two distinct marks: those are kept inline.
 #[derive(Debug, Clone, Default)]
 struct TourMarks {
-    key: u64,
-    seen: u64,
+    key: Option<u64>,
     marks: SmallVec<[(Marks, u32); 2]>,
+}
+
+/// What one call needs of a tour: its cost and load and the sums over its customers' marks.
+#[derive(Debug, Clone, Copy, Default)]
+struct TourSums {
+    cost: f64,
+    load: u64,
+    never: u32,
+    tried: u32,
+    last: u32,
+    gained: u32,
+    since_tried: f64,
+    since_gain: f64,
 }
 
 impl TourMarks {
     /// Recounts the marks of `tour`'s customers.
     fn recount(&mut self, customers: &[Marks], tour: &Tour) {
-        self.key = tour.key();
+        self.key = Some(tour.key());
         self.marks.clear();
         let mut all: Vec<Marks> = tour
             .customers()
@@ -116,13 +127,13 @@ pub struct TrialFeatures {
     signals: PotentialScorer,
     /// The marks of every node (the depot's unused).
     customers: Vec<Marks>,
-    /// The marks of the tours of the recent calls' SGs, by tour position (positions change
-    /// only where tours were replaced, see [`WorkingSolution::replace`]).
+    /// The marks of the tours of the last call, by tour position (positions change only where
+    /// tours were replaced, see [`WorkingSolution::replace`]).
     tours: Vec<TourMarks>,
+    /// The last call's [`TourSums`] by tour position (kept for its buffer).
+    sums: Vec<TourSums>,
     /// The iteration of the last [`features`](Self::features) call.
     iteration: u64,
-    /// How many `features` calls were made (`TourMarks::seen` counts in them).
-    calls: u64,
     /// Whether no `observe` came since the last `features` call.
     observable: bool,
 }
@@ -150,7 +161,6 @@ impl TrialFeatures {
         self.tours
             .resize_with(state.tours().len(), TourMarks::default);
         self.iteration = context.iteration;
-        self.calls += 1;
         self.observable = true;
         let signals = self
             .signals
@@ -169,39 +179,51 @@ impl TrialFeatures {
                 since_scale(now.saturating_sub(u64::from(mark - 1)))
             }
         };
-        let calls = self.calls;
+        // Every tour in the order of the solution (its memory is read in order, not per SG):
+        // a tour's count holds while the tour stays at its position, since its customers'
+        // marks change only through `observe`, which recounts the tours it marks.
+        self.sums.clear();
+        for (entry, tour) in self.tours.iter_mut().zip(state.tours()) {
+            if entry.key != Some(tour.key()) {
+                entry.recount(&self.customers, tour);
+            }
+            let mut sums = TourSums {
+                cost: tour.cost(),
+                load: tour.load(),
+                ..TourSums::default()
+            };
+            for &(m, n) in &entry.marks {
+                sums.since_tried += f64::from(n) * since(m.tried);
+                sums.since_gain += f64::from(n) * since(m.gained);
+                if m.tried == 0 {
+                    sums.never += n;
+                } else {
+                    sums.tried += n;
+                    if u64::from(m.tried) == now {
+                        sums.last += n;
+                    }
+                    if m.gained == m.tried {
+                        sums.gained += n;
+                    }
+                }
+            }
+            self.sums.push(sums);
+        }
         let mut rows = Vec::with_capacity(subgraphs.len() * TRIAL_FEATURES.len());
         for ((g, s), z) in subgraphs.iter().zip(&signals).zip(&rho_z) {
             let (mut cost, mut load) = (0.0, 0u64);
             let (mut never, mut since_tried, mut last, mut since_gain) = (0u32, 0.0, 0u32, 0.0);
             let (mut tried, mut gained) = (0u32, 0u32);
             for &t in g.tours() {
-                let tour = state.tour(t);
-                cost += tour.cost();
-                load += tour.load();
-                let entry = &mut self.tours[t];
-                // Valid if this tour was at this position in this call's or the previous
-                // call's SGs: its customers' marks changed since only through `observe`,
-                // which recounts.
-                if entry.seen == 0 || entry.seen + 1 < calls || entry.key != tour.key() {
-                    entry.recount(&self.customers, tour);
-                }
-                entry.seen = calls;
-                for &(m, n) in &entry.marks {
-                    since_tried += f64::from(n) * since(m.tried);
-                    since_gain += f64::from(n) * since(m.gained);
-                    if m.tried == 0 {
-                        never += n;
-                    } else {
-                        tried += n;
-                        if u64::from(m.tried) == now {
-                            last += n;
-                        }
-                        if m.gained == m.tried {
-                            gained += n;
-                        }
-                    }
-                }
+                let sums = &self.sums[t];
+                cost += sums.cost;
+                load += sums.load;
+                never += sums.never;
+                tried += sums.tried;
+                last += sums.last;
+                gained += sums.gained;
+                since_tried += sums.since_tried;
+                since_gain += sums.since_gain;
             }
             let customers = g.num_customers().max(1) as f64;
             let row = [
@@ -256,7 +278,7 @@ impl TrialFeatures {
                     }
                 }
                 if let Some(entry) = self.tours.get_mut(t)
-                    && entry.key == tour.key()
+                    && entry.key == Some(tour.key())
                 {
                     entry.recount(&self.customers, tour);
                 }
