@@ -109,7 +109,8 @@ pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 /// delegate won every run: a generated 100,000-customer instance (550–599 candidates) at 60 s,
 /// 443.87 M against 443.98 M (−0.025 %; two threads −0.021 %);
 /// a generated 200,000 (~1,000–1,250) at 60 s, 593 s and on two threads, in 13 of 13
-/// settings (−0.011 to −0.024 %; one later two-thread run at 593 s, seed 1: +0.003 %). On
+/// settings (−0.011 to −0.024 %), but not on two threads at 593 s, where every candidate is
+/// recreated ~100 times: above random in each of three seeds (+0.003 to +0.004 %). On
 /// the 22–125 candidates of Belgium and Italy (Antwerp1 to
 /// Molise) it tied random in most settings and lost beyond the spread in a few (Valle-D-Aosta
 /// +0.034 % on two threads), so below this count the run is exactly the random-score run
@@ -117,14 +118,14 @@ pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 pub const DELEGATE_MIN_CANDIDATES: usize = 300;
 
 /// Most candidate SGs of a call that `nrr-heuristic` scores with the learned delegate, also
-/// the default of a `by-count` scorer. Its features cost a hash look-up per tour of the
-/// candidates (customers are read again only for tours new or recreated since the last
-/// call), so its share of the run still grows with the instance while an iteration's work
-/// does not. Two threads, 240 s, seeds 1–3, beside random: 500,000 customers 2,325,963,040
-/// against 2,326,270,931 (−0.013 %, scoring 6 % of the run) and 1,000,000 (~5,000
-/// candidates) 4,617,481,939 against 4,617,858,975 (−0.008 %, 10 %); every delegate run
-/// below every random run. Twice the largest count measured; above it the run is random's
-/// (`docs/experiments/2026-12-23-learned-delegate.md`, session 35).
+/// the default of a `by-count` scorer. Its features read every tour once a call (customers
+/// are read again only for tours new, moved or recreated since the last call), so its share
+/// of the run still grows with the instance while an iteration's work does not. Two threads,
+/// 240 s, seeds 1–3, beside random: 500,000 customers 2,325,963,040 against 2,326,270,931
+/// (−0.013 %) and 1,000,000 (~5,000 candidates) 4,617,481,939 against 4,617,858,975
+/// (−0.008 %); every delegate run below every random run; its scoring share at 1,000,000 is
+/// now 5.8 % (was 10 %). Twice the largest count measured; above it the run is random's
+/// (`docs/experiments/2026-12-23-learned-delegate.md`, sessions 35–36).
 pub const DELEGATE_MAX_CANDIDATES: usize = 10_000;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
