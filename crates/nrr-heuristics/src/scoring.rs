@@ -349,6 +349,22 @@ impl Scorer for PotentialScorer {
     }
 }
 
+/// Test data shared by the scorers' tests: 40 customers on the line at height `y`, demand 1,
+/// capacity 8, and the solution of 10 tours of 4 neighbours.
+#[cfg(test)]
+pub(crate) fn line_of_tours(y: f64) -> (nrr_core::Instance, WorkingSolution) {
+    let coords = (0..41)
+        .map(|i| nalgebra::Point2::new(f64::from(i), y))
+        .collect();
+    let mut demands = vec![1; 41];
+    demands[0] = 0;
+    let inst = nrr_core::Instance::new("line", coords, demands, 8, nrr_core::Metric::Euclidean)
+        .expect("a valid instance");
+    let tours: Vec<Vec<u32>> = (0..10).map(|t| (4 * t + 1..=4 * t + 4).collect()).collect();
+    let start = WorkingSolution::from_solution(&inst, &nrr_core::Solution::new(tours));
+    (inst, start)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -474,12 +490,7 @@ mod tests {
     fn memories_follow_tours_not_their_positions() {
         // 40 customers on a line, 10 tours of 4; SGs of two neighbouring tours. One scorer
         // sees the solution as it evolves, the other the same tours in reverse order.
-        let coords = (0..41).map(|i| Point2::new(f64::from(i), 1.0)).collect();
-        let mut demands = vec![1; 41];
-        demands[0] = 0;
-        let inst = Instance::new("line", coords, demands, 8, Metric::Euclidean).unwrap();
-        let tours: Vec<Vec<u32>> = (0..10).map(|t| (4 * t + 1..=4 * t + 4).collect()).collect();
-        let start = WorkingSolution::from_solution(&inst, &Solution::new(tours));
+        let (inst, start) = line_of_tours(1.0);
         let problem = Problem::new(inst.clone());
         let mut state = start.clone();
         let mut rng = SolverRng::seed_from_u64(5);

@@ -412,12 +412,7 @@ mod tests {
     #[test]
     fn kept_tour_counts_give_the_features_of_a_fresh_count() {
         // 40 customers on a line, 10 tours of 4; SGs of two neighbouring tours.
-        let coords = (0..41).map(|i| Point2::new(f64::from(i), 0.0)).collect();
-        let mut demands = vec![1; 41];
-        demands[0] = 0;
-        let inst = Instance::new("line", coords, demands, 8, Metric::Euclidean).unwrap();
-        let tours: Vec<Vec<u32>> = (0..10).map(|t| (4 * t + 1..=4 * t + 4).collect()).collect();
-        let start = WorkingSolution::from_solution(&inst, &Solution::new(tours));
+        let (inst, start) = crate::scoring::line_of_tours(0.0);
         let problem = Problem::new(inst.clone());
         let mut state = start.clone();
         let mut rng = SolverRng::seed_from_u64(4);
