@@ -265,13 +265,17 @@ fn build_scorer(
         ScorerConfig::ByCount {
             min_candidates,
             max_candidates,
+            max_recreations,
             few,
             many,
-        } => Box::new(nrr_core::ByCountScorer::new(
-            *min_candidates..=*max_candidates,
-            build_scorer(few, resources)?,
-            build_scorer(many, resources)?,
-        )),
+        } => Box::new(
+            nrr_core::ByCountScorer::new(
+                *min_candidates..=*max_candidates,
+                build_scorer(few, resources)?,
+                build_scorer(many, resources)?,
+            )
+            .with_max_recreations(*max_recreations),
+        ),
         #[cfg(feature = "neural")]
         ScorerConfig::Nsf(p) => {
             let model = resources.load("NSF model", &p.model, |path, backend| {

@@ -128,6 +128,16 @@ pub const DELEGATE_MIN_CANDIDATES: usize = 300;
 /// (`docs/experiments/2026-12-23-learned-delegate.md`, sessions 35–36).
 pub const DELEGATE_MAX_CANDIDATES: usize = 10_000;
 
+/// How many times over `nrr-heuristic`'s delegate recreates the candidate SGs before random
+/// scores take over for the rest of the run, also the default of a `by-count` scorer
+/// (`max_recreations`). On a generated 200,000-customer instance (~1,000–1,250 candidates)
+/// the delegate won at 60 s and on one thread at 593 s (at most ~28 recreations per
+/// candidate by the end), but lost to random on two threads at 593 s in each of three seeds
+/// (~80–100 per candidate): its lead shrinks as every part of the solution gets rebuilt
+/// often. 40 lies between, so every run it was measured to win is unchanged
+/// (`docs/experiments/2026-12-23-learned-delegate.md`, session 37).
+pub const DELEGATE_MAX_RECREATIONS: f64 = 40.0;
+
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
 /// engine iterations with deeper sub-solves won over 5, 10 and 20 per customer at 10 s.
 pub const NRR_HEURISTIC_SISR_PER_CUSTOMER: f64 = 50.0;
@@ -393,6 +403,7 @@ fn nrr_heuristic_scorer() -> ScorerConfig {
         ScorerConfig::ByCount {
             min_candidates: DELEGATE_MIN_CANDIDATES,
             max_candidates: DELEGATE_MAX_CANDIDATES,
+            max_recreations: DELEGATE_MAX_RECREATIONS,
             few: Box::new(ScorerConfig::Random),
             many: Box::new(ScorerConfig::Delegate(DelegateParams::default())),
         }

@@ -198,11 +198,12 @@ pub enum ScorerConfig {
     },
     /// `many`'s scores on calls with `min_candidates` to `max_candidates` SGs, `few`'s on the
     /// others (`ByCountScorer`): a learned choice where there are many candidates and scoring
-    /// them stays cheap, a uniform one where the selection takes a large share of them anyway
-    /// or where there are too many to score. Its sections are `[search.scorer.few]` and
-    /// `[search.scorer.many]`; by default random and the delegate on
-    /// [`DELEGATE_MIN_CANDIDATES`](crate::DELEGATE_MIN_CANDIDATES) to
-    /// [`DELEGATE_MAX_CANDIDATES`](crate::DELEGATE_MAX_CANDIDATES) candidates.
+    /// them stays cheap, a uniform one where the selection takes a large share of them anyway,
+    /// where there are too many to score, or once every candidate was recreated many times.
+    /// Its sections are `[search.scorer.few]` and `[search.scorer.many]`; by default random
+    /// and the delegate on [`DELEGATE_MIN_CANDIDATES`](crate::DELEGATE_MIN_CANDIDATES) to
+    /// [`DELEGATE_MAX_CANDIDATES`](crate::DELEGATE_MAX_CANDIDATES) candidates, until it has
+    /// recreated [`DELEGATE_MAX_RECREATIONS`](crate::DELEGATE_MAX_RECREATIONS) times their count.
     ByCount {
         /// Fewest SGs of a call that `many` scores, at least 1.
         #[serde(default = "delegate_min_candidates")]
@@ -210,6 +211,11 @@ pub enum ScorerConfig {
         /// Most SGs of a call that `many` scores, at least `min_candidates`.
         #[serde(default = "delegate_max_candidates")]
         max_candidates: usize,
+        /// `few` scores every call from the first one whose candidates `many`'s choices have
+        /// recreated this many times over (`many`'s recreations so far at least this times
+        /// the call's count of SGs); a number > 0, e.g. 1e9 to never stop.
+        #[serde(default = "delegate_max_recreations")]
+        max_recreations: f64,
         /// The scorer of the other calls.
         #[serde(default = "random_scorer")]
         few: Box<ScorerConfig>,
@@ -225,6 +231,10 @@ fn delegate_min_candidates() -> usize {
 
 fn delegate_max_candidates() -> usize {
     crate::presets::DELEGATE_MAX_CANDIDATES
+}
+
+fn delegate_max_recreations() -> f64 {
+    crate::presets::DELEGATE_MAX_RECREATIONS
 }
 
 fn random_scorer() -> Box<ScorerConfig> {

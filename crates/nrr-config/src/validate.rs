@@ -79,6 +79,7 @@ fn validate_scorer_at(prefix: &str, scorer: &ScorerConfig) -> Result<(), ParamEr
         ScorerConfig::ByCount {
             min_candidates,
             max_candidates,
+            max_recreations,
             few,
             many,
         } => {
@@ -90,6 +91,7 @@ fn validate_scorer_at(prefix: &str, scorer: &ScorerConfig) -> Result<(), ParamEr
                 count(*max_candidates),
                 count(*min_candidates),
             )?;
+            check.positive("max_recreations", *max_recreations)?;
             validate_scorer_at(&format!("{prefix}.few"), few)?;
             validate_scorer_at(&format!("{prefix}.many"), many)
         }

@@ -62,6 +62,7 @@ fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
     let expected = ScorerConfig::ByCount {
         min_candidates: nrr_config::DELEGATE_MIN_CANDIDATES,
         max_candidates: nrr_config::DELEGATE_MAX_CANDIDATES,
+        max_recreations: nrr_config::DELEGATE_MAX_RECREATIONS,
         few: Box::new(ScorerConfig::Random),
         many: Box::new(ScorerConfig::Delegate(DelegateParams::default())),
     };
@@ -90,6 +91,12 @@ fn the_by_count_kind_parses_with_its_defaults_and_checks_its_threshold() {
         "299",
         "search.scorer.max_candidates: must be at least 300",
     );
+    refused(
+        &mut config,
+        "search.scorer.max_recreations",
+        "0",
+        "search.scorer.max_recreations: must be a number > 0",
+    );
     // A key the random scorer does not have is refused, not dropped (in `set` and in a file).
     let e = config
         .set("search.scorer.few.noise", "-1")
@@ -112,12 +119,15 @@ fn outside_the_range_a_run_is_exactly_the_few_scorers_run() {
     let problem = x101();
     let random = run(&heuristic_with(ScorerConfig::Random), &problem);
     let delegate = ScorerConfig::Delegate(DelegateParams::default());
-    let by_count = |min_candidates, max_candidates| ScorerConfig::ByCount {
+    let by_count_until = |min_candidates, max_candidates, max_recreations| ScorerConfig::ByCount {
         min_candidates,
         max_candidates,
+        max_recreations,
         few: Box::new(ScorerConfig::Random),
         many: Box::new(delegate.clone()),
     };
+    let by_count =
+        |min_candidates, max_candidates| by_count_until(min_candidates, max_candidates, 1e9);
     if !cfg!(feature = "neural") {
         let e = heuristic_with(by_count(300, 1500))
             .engine(&problem, &Resources::default())
@@ -135,13 +145,18 @@ fn outside_the_range_a_run_is_exactly_the_few_scorers_run() {
     assert_eq!(beyond.solution, random.solution);
     // With a range every call is in, the run is the delegate's.
     let above = run(&heuristic_with(by_count(1, 1500)), &problem);
-    let learned = run(&heuristic_with(delegate), &problem);
+    let learned = run(&heuristic_with(delegate.clone()), &problem);
     assert_eq!(above.solution, learned.solution);
     assert_ne!(
         above.solution, random.solution,
         "the delegate chose otherwise"
     );
-    for r in [&below, &above] {
+    // With the delegate stopped once it has recreated its ~28 candidates once over (two
+    // calls of 16), random scores take over from the third call: the run is neither.
+    let stopped = run(&heuristic_with(by_count_until(1, 1500, 1.0)), &problem);
+    assert_ne!(stopped.solution, above.solution);
+    assert_ne!(stopped.solution, random.solution);
+    for r in [&below, &above, &stopped] {
         r.solution.validate(problem.instance()).unwrap();
         assert_eq!(r.cost, r.solution.cost(problem.instance()));
     }
@@ -155,6 +170,7 @@ fn a_delegate_model_named_but_missing_is_still_an_error() {
     let scorer = ScorerConfig::ByCount {
         min_candidates: 300,
         max_candidates: 1500,
+        max_recreations: 40.0,
         few: Box::new(ScorerConfig::Random),
         many: Box::new(ScorerConfig::Delegate(DelegateParams {
             model: "/nonexistent/delegate-sisr".into(),

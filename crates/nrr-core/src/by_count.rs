@@ -1,5 +1,5 @@
-//! [`ByCountScorer`]: one scorer where a call's count of candidate SGs is in a range, another
-//! outside it.
+//! [`ByCountScorer`]: one scorer where a call's count of candidate SGs is in a range (until
+//! it has recreated them all a given number of times), another outside it.
 
 use crate::state::{Problem, WorkingSolution};
 use crate::strategy::{ScoreContext, Scorer, SgOutcome, SolverRng, StrategyError};
@@ -14,6 +14,11 @@ pub struct ByCountStats {
     pub calls: u64,
     /// Calls with a candidate count in the range, answered by the `many` scorer.
     pub many_calls: u64,
+    /// SGs recreated from `many`'s scores.
+    pub many_recreations: u64,
+    /// The call from which `few` answers every call because `many`'s recreations reached
+    /// [`ByCountScorer::with_max_recreations`] times the candidates (1-based; `None`: not yet).
+    pub saturated_at: Option<u64>,
 }
 
 /// Scores a call's SGs with `many` when their count is in `candidates` (e.g. `300..=1500`),
@@ -24,6 +29,11 @@ pub struct ByCountStats {
 /// Each outcome goes to the scorer that answered the call it follows (a scorer's memory is
 /// kept from its own calls), so a run whose candidate count never enters the range is exactly
 /// a run of `few`.
+///
+/// With [`with_max_recreations`](Self::with_max_recreations)`(r)`, `few` also answers every
+/// call from the first one whose SGs `many`'s picks have recreated `r` times over (recreations
+/// so far ≥ `r` × the call's count): a choice that pays while part of the solution was left
+/// alone can stop paying once every candidate was rebuilt many times.
 ///
 /// ```
 /// use nrr_core::*;
@@ -61,11 +71,22 @@ pub struct ByCountStats {
 /// assert_eq!(scorer.score(&problem, &state, &one, context, &mut rng)?, [1.0]);
 /// assert_eq!(scorer.score(&problem, &state, &two, context, &mut rng)?, [9.0, 9.0]);
 /// assert_eq!((scorer.stats().calls, scorer.stats().many_calls), (2, 1));
+///
+/// // Once `many`'s calls recreated 1.5 times the two SGs (3 recreations), `few` answers.
+/// let mut scorer = ByCountScorer::new(2..=5, Constant(1.0), Constant(9.0)).with_max_recreations(1.5);
+/// let outcomes = [SgOutcome { subgraph: 0, gain: 0.0 }, SgOutcome { subgraph: 1, gain: 0.0 }];
+/// for expected in [9.0, 9.0, 1.0, 1.0] {
+///     assert_eq!(scorer.score(&problem, &state, &two, context, &mut rng)?[0], expected);
+///     scorer.observe(&problem, &state, &two, &outcomes);
+/// }
+/// assert_eq!(scorer.stats().saturated_at, Some(3));
 /// # Ok::<(), StrategyError>(())
 /// ```
 #[derive(Debug, Clone)]
 pub struct ByCountScorer<F, M> {
     candidates: RangeInclusive<usize>,
+    /// `many` answers while its recreations are below this many times the candidates.
+    max_recreations: f64,
     few: F,
     many: M,
     /// Whether `many` answered the last call (it then gets that call's outcomes).
@@ -78,6 +99,7 @@ impl<F: Scorer, M: Scorer> ByCountScorer<F, M> {
     pub fn new(candidates: RangeInclusive<usize>, few: F, many: M) -> Self {
         Self {
             candidates,
+            max_recreations: f64::INFINITY,
             few,
             many,
             many_last: false,
@@ -85,7 +107,15 @@ impl<F: Scorer, M: Scorer> ByCountScorer<F, M> {
         }
     }
 
-    /// Calls, and how many of them `many` answered.
+    /// `few` answers every call from the first one whose candidates `many`'s picks have
+    /// recreated `times` over (`many`'s recreations so far ≥ `times` × the call's SG count).
+    /// Without it `many` answers every call in the range.
+    pub fn with_max_recreations(mut self, times: f64) -> Self {
+        self.max_recreations = times;
+        self
+    }
+
+    /// Calls, how many of them `many` answered, and whether it stopped.
     pub fn stats(&self) -> &ByCountStats {
         &self.stats
     }
@@ -115,7 +145,15 @@ impl<F: Scorer, M: Scorer> Scorer for ByCountScorer<F, M> {
         rng: &mut SolverRng,
     ) -> Result<Vec<f64>, StrategyError> {
         self.stats.calls += 1;
-        self.many_last = self.candidates.contains(&subgraphs.len());
+        let count = subgraphs.len();
+        let in_range = self.candidates.contains(&count);
+        if in_range
+            && self.stats.saturated_at.is_none()
+            && self.stats.many_recreations as f64 >= self.max_recreations * count as f64
+        {
+            self.stats.saturated_at = Some(self.stats.calls);
+        }
+        self.many_last = in_range && self.stats.saturated_at.is_none();
         if self.many_last {
             self.stats.many_calls += 1;
             self.many.score(problem, state, subgraphs, context, rng)
@@ -132,6 +170,7 @@ impl<F: Scorer, M: Scorer> Scorer for ByCountScorer<F, M> {
         outcomes: &[SgOutcome],
     ) {
         if self.many_last {
+            self.stats.many_recreations += outcomes.len() as u64;
             self.many.observe(problem, state, subgraphs, outcomes);
         } else {
             self.few.observe(problem, state, subgraphs, outcomes);
@@ -215,9 +254,47 @@ mod tests {
             scorer.stats(),
             &ByCountStats {
                 calls: 5,
-                many_calls: 2
+                many_calls: 2,
+                many_recreations: 2,
+                saturated_at: None,
             }
         );
         assert_eq!(scorer.name(), "by-count");
+    }
+
+    #[test]
+    fn many_stops_once_its_recreations_reach_the_bound_counted_on_calls_in_range() {
+        let m = ExplicitMatrix::from_lower_row(4, vec![3.0, 4.0, 5.0, 3.0, 4.0, 5.0]).unwrap();
+        let problem = Problem::new(Instance::from_matrix("m", m, vec![0, 1, 1, 1], 2).unwrap());
+        let state = WorkingSolution::from_solution(
+            problem.instance(),
+            &Solution::new(vec![vec![1, 2], vec![3]]),
+        );
+        let one = vec![SubGraph::new(&state, vec![0])];
+        let four = vec![one[0].clone(); 4];
+        let outcomes = [0, 1].map(|subgraph| SgOutcome {
+            subgraph,
+            gain: 0.0,
+        });
+        // Bound 1.0 on calls of four SGs: `many` answers until it has recreated four SGs
+        // (two calls of two); the calls of one SG between them go to `few` and neither count
+        // towards the bound nor trip it (two recreations are more than one SG).
+        let mut scorer = ByCountScorer::new(4..=4, Counting::new(1.0), Counting::new(9.0))
+            .with_max_recreations(1.0);
+        let mut rng = SolverRng::seed_from_u64(0);
+        let mut answers = Vec::new();
+        for sgs in [&four, &one, &four, &one, &four, &four] {
+            let ctx = ScoreContext::new(0, 0.0);
+            answers.push(scorer.score(&problem, &state, sgs, ctx, &mut rng).unwrap()[0]);
+            scorer.observe(&problem, &state, sgs, &outcomes);
+        }
+        assert_eq!(answers, [9.0, 1.0, 9.0, 1.0, 1.0, 1.0]);
+        assert_eq!(scorer.many().observed, [4, 4]);
+        assert_eq!(scorer.few().observed, [1, 1, 4, 4]);
+        let stats = scorer.stats();
+        assert_eq!(
+            (stats.many_calls, stats.many_recreations, stats.saturated_at),
+            (2, 4, Some(5))
+        );
     }
 }
