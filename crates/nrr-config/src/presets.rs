@@ -110,7 +110,8 @@ pub const NRR_HEURISTIC_SG_KEEP_PARTITION_PER: usize = 50_000;
 /// 443.87 M against 443.98 M (−0.025 %; two threads −0.021 %);
 /// a generated 200,000 (~1,000–1,250) at 60 s, 593 s and on two threads, in 13 of 13
 /// settings (−0.011 to −0.024 %), but not on two threads at 593 s, where every candidate is
-/// recreated ~100 times: above random in each of three seeds (+0.003 to +0.004 %). On
+/// recreated ~100 times: above random in each of three seeds (+0.003 to +0.004 %), hence
+/// [`DELEGATE_MAX_RECREATIONS`]. On
 /// the 22–125 candidates of Belgium and Italy (Antwerp1 to
 /// Molise) it tied random in most settings and lost beyond the spread in a few (Valle-D-Aosta
 /// +0.034 % on two threads), so below this count the run is exactly the random-score run
@@ -134,8 +135,11 @@ pub const DELEGATE_MAX_CANDIDATES: usize = 10_000;
 /// the delegate won at 60 s and on one thread at 593 s (at most ~28 recreations per
 /// candidate by the end), but lost to random on two threads at 593 s in each of three seeds
 /// (~80–100 per candidate): its lead shrinks as every part of the solution gets rebuilt
-/// often. 40 lies between, so every run it was measured to win is unchanged
-/// (`docs/experiments/2026-12-23-learned-delegate.md`, session 37).
+/// often. 40 lies between, so every run it was measured to win is unchanged. With it, two
+/// threads at 593 s on a machine that ran ~3,500 iterations: 900,693,671 against random's
+/// 900,840,905 (−0.016 %, seeds 1–3, below random in each, and in a repeat of seed 1); whether the switch itself pays
+/// at ~6,000 iterations is not measured (`docs/experiments/2026-12-23-learned-delegate.md`,
+/// session 37).
 pub const DELEGATE_MAX_RECREATIONS: f64 = 40.0;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
