@@ -137,9 +137,9 @@ pub const DELEGATE_MAX_CANDIDATES: usize = 10_000;
 /// (~80–100 per candidate): its lead shrinks as every part of the solution gets rebuilt
 /// often. 40 lies between, so every run it was measured to win is unchanged. With it, two
 /// threads at 593 s on a machine that ran ~3,500 iterations: 900,693,671 against random's
-/// 900,840,905 (−0.016 %, seeds 1–3, below random in each, and in a repeat of seed 1); whether the switch itself pays
-/// at ~6,000 iterations is not measured (`docs/experiments/2026-12-23-learned-delegate.md`,
-/// session 37).
+/// 900,840,905 (−0.016 %, seeds 1–3, below random in each, and in a repeat of seed 1);
+/// whether the switch itself pays at ~6,000 iterations is not measured
+/// (`docs/experiments/2026-12-23-learned-delegate.md`, session 37).
 pub const DELEGATE_MAX_RECREATIONS: f64 = 40.0;
 
 /// SISR iterations per SG customer in `nrr-heuristic` (10,000 for a 200-customer SG): fewer
