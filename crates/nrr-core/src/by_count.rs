@@ -223,14 +223,20 @@ mod tests {
         }
     }
 
-    #[test]
-    fn each_call_goes_by_its_count_and_its_outcomes_follow_it() {
+    /// Depot and three customers in two tours.
+    fn two_tours() -> (Problem, WorkingSolution) {
         let m = ExplicitMatrix::from_lower_row(4, vec![3.0, 4.0, 5.0, 3.0, 4.0, 5.0]).unwrap();
         let problem = Problem::new(Instance::from_matrix("m", m, vec![0, 1, 1, 1], 2).unwrap());
         let state = WorkingSolution::from_solution(
             problem.instance(),
             &Solution::new(vec![vec![1, 2], vec![3]]),
         );
+        (problem, state)
+    }
+
+    #[test]
+    fn each_call_goes_by_its_count_and_its_outcomes_follow_it() {
+        let (problem, state) = two_tours();
         let one = vec![SubGraph::new(&state, vec![0])];
         let two = vec![one[0].clone(), SubGraph::new(&state, vec![1])];
         let three = vec![two[0].clone(), two[1].clone(), two[1].clone()];
@@ -264,12 +270,7 @@ mod tests {
 
     #[test]
     fn many_stops_once_its_recreations_reach_the_bound_counted_on_calls_in_range() {
-        let m = ExplicitMatrix::from_lower_row(4, vec![3.0, 4.0, 5.0, 3.0, 4.0, 5.0]).unwrap();
-        let problem = Problem::new(Instance::from_matrix("m", m, vec![0, 1, 1, 1], 2).unwrap());
-        let state = WorkingSolution::from_solution(
-            problem.instance(),
-            &Solution::new(vec![vec![1, 2], vec![3]]),
-        );
+        let (problem, state) = two_tours();
         let one = vec![SubGraph::new(&state, vec![0])];
         let four = vec![one[0].clone(); 4];
         let outcomes = [0, 1].map(|subgraph| SgOutcome {
