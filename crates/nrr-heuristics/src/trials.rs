@@ -70,7 +70,8 @@ struct TourMarks {
     marks: SmallVec<[(Marks, u32); 2]>,
 }
 
-/// What one call needs of a tour: its cost and load and the sums over its customers' marks.
+/// What one call needs of a tour: its cost and load and the sums over its customers' marks
+/// (added up per SG).
 #[derive(Debug, Clone, Copy, Default)]
 struct TourSums {
     cost: f64,
@@ -81,6 +82,19 @@ struct TourSums {
     gained: u32,
     since_tried: f64,
     since_gain: f64,
+}
+
+impl std::ops::AddAssign for TourSums {
+    fn add_assign(&mut self, other: Self) {
+        self.cost += other.cost;
+        self.load += other.load;
+        self.never += other.never;
+        self.tried += other.tried;
+        self.last += other.last;
+        self.gained += other.gained;
+        self.since_tried += other.since_tried;
+        self.since_gain += other.since_gain;
+    }
 }
 
 impl TourMarks {
@@ -211,20 +225,20 @@ impl TrialFeatures {
         }
         let mut rows = Vec::with_capacity(subgraphs.len() * TRIAL_FEATURES.len());
         for ((g, s), z) in subgraphs.iter().zip(&signals).zip(&rho_z) {
-            let (mut cost, mut load) = (0.0, 0u64);
-            let (mut never, mut since_tried, mut last, mut since_gain) = (0u32, 0.0, 0u32, 0.0);
-            let (mut tried, mut gained) = (0u32, 0u32);
+            let mut sg = TourSums::default();
             for &t in g.tours() {
-                let sums = &self.sums[t];
-                cost += sums.cost;
-                load += sums.load;
-                never += sums.never;
-                tried += sums.tried;
-                last += sums.last;
-                gained += sums.gained;
-                since_tried += sums.since_tried;
-                since_gain += sums.since_gain;
+                sg += self.sums[t];
             }
+            let TourSums {
+                cost,
+                load,
+                never,
+                tried,
+                last,
+                gained,
+                since_tried,
+                since_gain,
+            } = sg;
             let customers = g.num_customers().max(1) as f64;
             let row = [
                 context.progress,
